@@ -192,10 +192,25 @@ RC_HDI int SphStressKernel(const SphSettings &s, const ConcreteParams &cp, doubl
   Sym6JaumannRotate(sig, W, dt);
   double s_old[6];
   SphEffectiveStress(sig, p.failed[i], s_old);
-  double dmg = p.damage[i];
-  int status = ConcreteUpdate(cp, D, W, dt, size, sig, p.hist + (long)CONCRETE_HIST_SIZE * i, &dmg);
-  p.damage[i] = dmg;
-  if (dmg >= s.fail_damage) p.failed[i] = 1.0;
+  int status = RC_STATUS_OK;
+  if (p.failed[i] != 0.0) {
+    // Failed material carries a compressive pressure only, so its state must be
+    // the pressure alone: p += -K tr(D) dt, clamped at 0 (no tension). Running
+    // the concrete model on would let its plastic dilatancy raise the pressure
+    // under shear that the neighbours never do work against (they see no
+    // deviator), and the pressure would then push the fragments apart with
+    // energy that was never put in. This law stores p^2 / 2K and dissipates
+    // nothing, exactly the work its pressure does.
+    double pr = fmax(-Sym6Trace(sig) / 3.0, 0.0) - ElasticBulk(cp.elastic) * (D[SXX] + D[SYY] + D[SZZ]) * dt;
+    if (pr < 0.0) pr = 0.0;
+    sig[SXX] = sig[SYY] = sig[SZZ] = -pr;
+    sig[SXY] = sig[SYZ] = sig[SZX] = 0.0;
+  } else {
+    double dmg = p.damage[i];
+    status = ConcreteUpdate(cp, D, W, dt, size, sig, p.hist + (long)CONCRETE_HIST_SIZE * i, &dmg);
+    p.damage[i] = dmg;
+    if (dmg >= s.fail_damage) p.failed[i] = 1.0;
+  }
   double s_new[6];
   SphEffectiveStress(sig, p.failed[i], s_new);
   for (int k = 0; k < 6; ++k) {
