@@ -16,7 +16,8 @@ import rcpost  # noqa: E402  (first: it re-runs the script under Debian Python i
 
 import numpy as np  # noqa: E402
 
-FRAGMENT_COLUMNS = ("fragment_id", "n_particles", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps")
+# fragments.csv as the solver writes it: one row per fragment per listed time.
+FRAGMENT_COLUMNS = ("time_s", "fragment", "count", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps", "rel_speed_mps")
 
 
 def build_parser():
@@ -134,7 +135,9 @@ def draw(frame, name_pos, h, case, fragments):
                        label="detached fragments: %d piece(s), %d particle(s)"
                        % (len(np.unique(frag[sel])), int(sel.sum())))
             ax.legend(loc="upper right", fontsize=8)
-        sub += "; fragments.csv lists %d fragment(s)" % len(fragments["fragment_id"])
+        last = np.asarray(fragments["time_s"], dtype=float)
+        n_last = int((last == last.max()).sum()) if len(last) else 0
+        sub += "; fragments.csv lists %d fragment(s) at the last time" % n_last
     ax.set_title(title + "\n" + sub, fontsize=10)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
