@@ -21,6 +21,37 @@ double Wall()
   return t;
 }
 
+// Mean SPH neighbours per owned particle over all ranks, for throughput in
+// pair interactions (tests/bench/mpi.sh compares peers with it): the host
+// list's entries (within 2h + skin) and those inside the kernel support 2h
+// (the pairs that contribute), both at the positions of the last list build:
+// every rank's ghosts are current there, so the counts do not depend on the
+// number of ranks.
+// Returns -1s when the host lists are not built (the CUDA backend keeps its own).
+PetscErrorCode MeanNeighbors(const Solver *s, double *in_list, double *in_support)
+{
+  const NeighborList &nl = s->nl;
+  const SphParticles &P = s->P;
+  PetscFunctionBeginUser;
+  double c[3] = {0, 0, 0}; // owned particles, list entries, entries within 2h
+  if (nl.n_owned == P.n_owned && (int)nl.offsets.size() == P.n_owned + 1) {
+    const double r2 = 4.0 * s->sph.h * s->sph.h;
+    c[0] = P.n_owned;
+    c[1] = nl.offsets[P.n_owned];
+    for (int i = 0; i < P.n_owned; ++i)
+      for (int k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
+        const int j = nl.indices[k];
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d) d2 += (nl.x_build[3 * i + d] - nl.x_build[3 * j + d]) * (nl.x_build[3 * i + d] - nl.x_build[3 * j + d]);
+        if (d2 < r2) c[2] += 1;
+      }
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, c, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  *in_list = c[0] > 0 ? c[1] / c[0] : -1;
+  *in_support = c[0] > 0 ? c[2] / c[0] : -1;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &message)
 {
   JsonWriter w;
@@ -36,6 +67,9 @@ PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &me
   w.Number("wall_time_s", wall).Integer("particle_steps", ps);
   w.Number("particle_steps_per_s", wall > 0 ? ps / wall : 0.0);
   w.Number("energy_error", s->energy_error);
+  double nb_list = -1, nb_support = -1;
+  PetscCall(MeanNeighbors(s, &nb_list, &nb_support));
+  if (nb_list >= 0) w.Number("sph_mean_neighbors", nb_support).Number("sph_mean_list_neighbors", nb_list);
   w.String("backend", s->set.backend == SOLVER_BACKEND_CUDA ? "cuda" : "host");
   PetscCall(CudaBackendDescribeJson(s, w)); // CUDA backend: device, memory, rebuilds (nothing on the host backend)
   w.Integer("mpi_ranks", s->mpi.size);
