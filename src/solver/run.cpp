@@ -65,6 +65,9 @@ PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &me
   w.Integer("steps", s->step).Number("time_s", s->t).Number("dt_s", s->dt).Number("dt_stable_s", s->dt_stable);
   w.String("dt_limiter", s->dt_limiter);
   w.Number("wall_time_s", wall).Integer("particle_steps", ps);
+  // the steps alone (set-up, interfaces and first records excluded): what the
+  // peers of tests/bench/mpi.sh time
+  if (s->step_loop_wall >= 0) w.Number("step_loop_wall_s", s->step_loop_wall);
   w.Number("particle_steps_per_s", wall > 0 ? ps / wall : 0.0);
   w.Number("energy_error", s->energy_error);
   double nb_list = -1, nb_support = -1;
@@ -154,6 +157,7 @@ PetscErrorCode SolverRun(Solver *s)
   const double t_end = c->final_time * (1 - 1e-12);
   // CUDA backend: device state from the host arrays (after the restart and the first records)
   if (s->set.backend == SOLVER_BACKEND_CUDA) PetscCall(CudaBackendSetup(s));
+  const double loop_start = Wall();
   while (s->t < t_end && (s->set.max_steps == 0 || s->step < s->set.max_steps)) {
     ierr_run = s->cuda ? CudaBackendStep(s) : SolverStep(s);
     if (!ierr_run && s->cuda) {
@@ -214,6 +218,7 @@ PetscErrorCode SolverRun(Solver *s)
       s->next_checkpoint += s->set.checkpoint_interval;
     }
   }
+  s->step_loop_wall = Wall() - loop_start;
   if (ierr_run) {
     // Last fields for inspection; the history stays .part, run.json says why.
     if (s->cuda) PetscCall(CudaBackendDownload(s, CUDA_NEED_INSPECT)); // CUDA backend: the state where it stopped

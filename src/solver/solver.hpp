@@ -107,6 +107,7 @@ struct Solver {
   double last_history_t = -1; // time of the last history row (rows are strictly increasing in time)
   double next_history = 0, next_field = 0, next_monitor = 0, next_checkpoint = 0;
   double wall_start = 0;
+  double step_loop_wall = -1; // s in the step loop of this run (-1 before it ends), for run.json
   long long particle_steps = 0;
   double energy_error = 0;
 
