@@ -24,11 +24,15 @@
 # BUILD_DIR/peers-venv; about 3 minutes the first time, and the first PySPH
 # run of each kind compiles its kernels, cached under ~/.pysph), LAMMPS from
 # Debian's lammps package (apt-get, as root). PEERS=0 skips the peers.
+# Every run is repeated REPEAT times (default 2), the repeats interleaved, and
+# the fastest kept: on a shared machine a burst of other work then spoils one
+# repeat, not the figure. About 4 minutes on the 2-core dev VM (REPEAT=2).
 # Usage: tests/bench/mpi.sh [BUILD_DIR] [STEPS] [RANKS...]   (defaults: build 400 1 2)
 set -euo pipefail
 build=${1:-build}; steps=${2:-400}; shift $(( $# > 2 ? 2 : $# )) || true
 ranks=("$@"); [ ${#ranks[@]} -eq 0 ] && ranks=(1 2)
-peers=${PEERS:-1}
+peers=${PEERS:-1}; repeat=${REPEAT:-2}
+[[ $repeat =~ ^[1-9][0-9]*$ ]] || { echo "mpi.sh: REPEAT=$repeat: expected a positive integer"; exit 1; }
 venv=${RCIMPACT_PEERS_VENV:-$build/peers-venv}
 here=$(cd "$(dirname "$0")" && pwd)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
@@ -52,92 +56,114 @@ ensure_lammps() {
   grep -q "peri/pmb" "$tmp/lmp-h.txt" || { echo "mpi.sh: this lmp has no PERI package (pair peri/pmb)"; return 1; }
 }
 
-# ---- rcimpact: the quick-start case as configured, and with elastic concrete for the peers
-rc() { # tag ranks args...
-  local tag=$1 n=$2; shift 2
-  mpiexec -n "$n" --bind-to core "$build/rcimpact" -options_file options/quickstart.opts -output_dir "$tmp/$tag$n" -max_steps "$steps" \
-    -field_interval 0 "$@" > "$tmp/$tag$n.log" 2>&1 || { cat "$tmp/$tag$n.log"; exit 1; }
-}
-for n in "${ranks[@]}"; do rc r "$n"; done
-[ "$peers" = 0 ] || for n in "${ranks[@]}"; do rc e "$n" -concrete_model elastic; done
+# ---- installs first (not timed)
+pysph_ok=0; lammps_ok=0
+if [ "$peers" != 0 ]; then
+  ensure_pysph && pysph_ok=1
+  ensure_lammps && lammps_ok=1
+fi
 
-/usr/bin/python3 - "$tmp" "${ranks[@]}" <<'PY'
-import json, sys
-d, ranks = sys.argv[1], sys.argv[2:]
-base = None
+rc() { # tag ranks repeat args...
+  local tag=$1 n=$2 k=$3; shift 3
+  mpiexec -n "$n" --bind-to core "$build/rcimpact" -options_file options/quickstart.opts -output_dir "$tmp/$tag$n.$k" -max_steps "$steps" \
+    -field_interval 0 "$@" > "$tmp/$tag$n.$k.log" 2>&1 || { cat "$tmp/$tag$n.$k.log"; exit 1; }
+}
+for k in $(seq "$repeat"); do
+  # rcimpact: the quick-start case as configured, and with elastic concrete for the peers
+  for n in "${ranks[@]}"; do rc r "$n" "$k"; done
+  [ "$peers" = 0 ] && continue
+  for n in "${ranks[@]}"; do rc e "$n" "$k" -concrete_model elastic; done
+  # PySPH on rcimpact's lattice: nx ny nz dx h/dx E nu rho dt of the elastic run
+  if [ $pysph_ok = 1 ]; then
+    set -- $(/usr/bin/python3 -c "
+import json; r = json.load(open('$tmp/e${ranks[0]}.1/run.json')); c = r['model']['concrete']
+print(*c['lattice_cells'], c['spacing_m'], c['smoothing_length_m'] / c['spacing_m'], c['E_Pa'], c['nu'], c['density_kgpm3'], r['dt_s'])")
+    for n in "${ranks[@]}"; do
+      "$venv/bin/python" "$here/peers/pysph_beam.py" --cells "$1" "$2" "$3" --dx "$4" --hdx "$5" --E "$6" --nu "$7" --rho "$8" --dt "$9" \
+        --steps "$steps" --threads "$n" --out "$tmp/pysph$n.$k" > "$tmp/pysph$n.$k.log" 2>&1 ||
+        { tail -20 "$tmp/pysph$n.$k.log"; echo "mpi.sh: PySPH run failed"; }
+    done
+  fi
+  # LAMMPS peri/pmb
+  if [ $lammps_ok = 1 ]; then
+    for n in "${ranks[@]}"; do
+      (cd "$tmp" && mpiexec -n "$n" --bind-to core lmp -in "$here/peers/in.peri-pmb" -var steps "$steps" -log none -echo none) \
+        > "$tmp/lmp$n.$k.log" 2>&1 || { tail -20 "$tmp/lmp$n.$k.log"; echo "mpi.sh: LAMMPS run failed"; }
+    done
+  fi
+done
+
+/usr/bin/python3 - "$tmp" "$repeat" "$peers" "${ranks[@]}" <<'PY'
+import json, os, re, sys
+d, repeat, peers, ranks = sys.argv[1], int(sys.argv[2]), sys.argv[3] != "0", sys.argv[4:]
+reps = range(1, repeat + 1)
+
+def fastest(items, key):
+    items = [x for x in items if x is not None]
+    return min(items, key=key) if items else None
+
+print(f"best of {repeat}")
 print("| case | ranks | particles | steps | wall s | particle-steps/s | speed-up | efficiency |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+base, best = None, {}
 for n in ranks:
-    r = json.load(open(f"{d}/r{n}/run.json"))
+    k, r = fastest([(k, json.load(open(f"{d}/r{n}.{k}/run.json"))) for k in reps], key=lambda x: x[1]["wall_time_s"])
+    best[n] = k
     ps = r["particle_steps_per_s"]
     base = base or ps
     print(f"| quickstart | {n} | {r['model']['concrete']['particles']} | {r['steps']} | {r['wall_time_s']:.2f} | {ps:.3e} | "
           f"{ps / base:.2f} | {ps / base / int(n):.2f} |")
 print()
 for n in ranks:
-    for line in open(f"{d}/r{n}.log"):
+    for line in open(f"{d}/r{n}.{best[n]}.log"):
         if line.startswith("rcimpact: MPI"):
             print(line.strip())
-PY
-[ "$peers" = 0 ] && exit 0
+if not peers:
+    sys.exit(0)
 
-# ---- PySPH on rcimpact's lattice (from the elastic run's run.json)
-echo
-pysph_ok=1; ensure_pysph || pysph_ok=0
-if [ $pysph_ok = 1 ]; then
-  # nx ny nz dx h/dx E nu rho dt of the rcimpact run
-  set -- $(/usr/bin/python3 -c "
-import json; r = json.load(open('$tmp/e${ranks[0]}/run.json')); c = r['model']['concrete']
-print(*c['lattice_cells'], c['spacing_m'], c['smoothing_length_m'] / c['spacing_m'], c['E_Pa'], c['nu'], c['density_kgpm3'], r['dt_s'])")
-  for n in "${ranks[@]}"; do
-    "$venv/bin/python" "$here/peers/pysph_beam.py" --cells "$1" "$2" "$3" --dx "$4" --hdx "$5" --E "$6" --nu "$7" --rho "$8" --dt "$9" \
-      --steps "$steps" --threads "$n" --out "$tmp/pysph$n" > "$tmp/pysph$n.log" 2>&1 || { tail -20 "$tmp/pysph$n.log"; echo "mpi.sh: PySPH run failed"; }
-  done
-fi
-
-# ---- LAMMPS peri/pmb
-lammps_ok=1; ensure_lammps || lammps_ok=0
-if [ $lammps_ok = 1 ]; then
-  for n in "${ranks[@]}"; do
-    (cd "$tmp" && mpiexec -n "$n" --bind-to core lmp -in "$here/peers/in.peri-pmb" -var steps "$steps" -log none -echo none) > "$tmp/lmp$n.log" 2>&1 ||
-      { tail -20 "$tmp/lmp$n.log"; echo "mpi.sh: LAMMPS run failed"; }
-  done
-fi
-
-/usr/bin/python3 - "$tmp" "${ranks[@]}" <<'PY'
-import json, os, re, sys
-d, ranks = sys.argv[1], sys.argv[2:]
-rows, notes = [], []
-rc = {}
+rows, notes, rc = [], [], {}
 for n in ranks:
-    r = json.load(open(f"{d}/e{n}/run.json"))
-    p, s, w = r["model"]["concrete"]["particles"], r["steps"], r["step_loop_wall_s"]
-    nb = r["sph_mean_neighbors"]
+    r = fastest([json.load(open(f"{d}/e{n}.{k}/run.json")) for k in reps], key=lambda r: r["step_loop_wall_s"])
+    p, s, w, nb = r["model"]["concrete"]["particles"], r["steps"], r["step_loop_wall_s"], r["sph_mean_neighbors"]
     rc[n] = dict(ps=p * s / w, ia=p * nb * s / w)
     rows.append(("rcimpact", "quick-start beam, elastic concrete (+ FEM cage, impactor, contact, bond)", p, nb, s, n, w, None))
     notes.append(f"rcimpact {n} rank(s): {r['sph_mean_list_neighbors']:.1f} list neighbours/particle (2h + skin)")
-for n in ranks:
-    f = f"{d}/pysph{n}.log"
+
+def pysph(n, k):
+    f = f"{d}/pysph{n}.{k}.log"
     line = [l for l in open(f) if l.startswith("{")] if os.path.exists(f) else []
     if not line:
-        rows.append(("PySPH", "skipped (not installed or failed)", None, None, None, n, None, "ps")); continue
+        return None
     j = json.loads(line[-1])
-    assert j["finite"], "PySPH state not finite"
+    assert j["finite"], f"{f}: PySPH state not finite"
+    return j
+
+def lammps(n, k):
+    f = f"{d}/lmp{n}.{k}.log"
+    t = open(f).read() if os.path.exists(f) else ""
+    m = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", t)
+    if not m:
+        return None
+    a = re.search(r"Ave neighs/atom = (\S+)", t)
+    return dict(wall=float(m.group(1)), procs=m.group(2), steps=int(m.group(3)), atoms=int(m.group(4)),
+                bonds=float(re.search(r"bonds/atom = (\S+)", t).group(1)), list=float(a.group(1)) if a else None)
+
+for n in ranks:
+    j = fastest([pysph(n, k) for k in reps], key=lambda j: j["wall_s"])
+    if j is None:
+        rows.append(("PySPH", "skipped (not installed or failed)", None, None, None, n, None, "ps")); continue
     kind = f"OpenMP x{n}" if j["openmp"] else "serial"
     rows.append((f"PySPH ({kind})", "free elastic beam, ElasticSolidsScheme 3-D, same lattice/kernel/h/dt, PEC", j["particles"],
                  j["mean_neighbors"], j["steps"], n, j["wall_s"], "ps"))
 for n in ranks:
-    f = f"{d}/lmp{n}.log"
-    t = open(f).read() if os.path.exists(f) else ""
-    m = re.search(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", t)
-    if not m:
+    j = fastest([lammps(n, k) for k in reps], key=lambda j: j["wall"])
+    if j is None:
         rows.append(("LAMMPS peri/pmb", "skipped (not installed or failed)", None, None, None, n, None, "ia")); continue
-    b = float(re.search(r"bonds/atom = (\S+)", t).group(1))
-    rows.append(("LAMMPS peri/pmb", "projectile impact on a disk (examples/peri, scaled)", int(m.group(4)), b, int(m.group(3)),
-                 m.group(2), float(m.group(1)), "ia"))
-    a = re.search(r"Ave neighs/atom = (\S+)", t)
-    if a:
-        notes.append(f"LAMMPS {n} rank(s): {float(a.group(1)):.1f} list neighbours/atom (\"Total # of neighbors\" / atoms, horizon + 1 mm skin)")
+    rows.append(("LAMMPS peri/pmb", "projectile impact on a disk (examples/peri, scaled)", j["atoms"], j["bonds"], j["steps"],
+                 j["procs"], j["wall"], "ia"))
+    if j["list"] is not None:
+        notes.append(f"LAMMPS {n} rank(s): {j['list']:.1f} list neighbours/atom (\"Total # of neighbors\" / atoms, horizon + 1 mm skin)")
+print()
 print("| code | problem | particles | neighbours/particle | steps | ranks | wall s | particle-steps/s | interactions/s | rcimpact / this |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for code, prob, p, nb, s, n, w, metric in rows:
