@@ -1,4 +1,5 @@
 // Solver creation: options, working arrays from the Model, interfaces.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -237,7 +238,13 @@ PetscErrorCode SolverCreateInterfaces(Solver *s)
   PetscFunctionBeginUser;
   const double K = ElasticBulk(s->concrete.elastic);
   ContactParams cpar;
-  PetscCall(ContactParamsDefault(0.5 * c->sph_spacing, s->dt, K, &cpar));
+  // Contact radius: half the smallest lattice spacing. The lattice fits the
+  // beam exactly, so a direction may be finer than -sph_spacing (e.g. 0.15 m /
+  // 8 = 18.75 mm at 20 mm): with spacing/2 the face particles would start
+  // inside the supports and the impactor would start in contact.
+  const double *ls = m->lattice.spacing;
+  const double r_p = 0.5 * std::min(ls[0], std::min(ls[1], ls[2]));
+  PetscCall(ContactParamsDefault(r_p, s->dt, K, &cpar));
   PetscCall(ContactParamsSetFromOptions(PETSC_COMM_WORLD, nullptr, &cpar));
   PetscCall(ContactParamsCheck(cpar));
   s->contacts.clear();

@@ -27,8 +27,12 @@ assert na == nb, f"particles {na} vs {nb}"
 assert ja["particle_steps"] == jb["particle_steps"], "particle-steps differ (particle count not conserved)"
 cols = list(zip(*[[float(v) for v in r] for r in a[1:]])), list(zip(*[[float(v) for v in r] for r in b[1:]]))
 worst, name = 0.0, ""
+# Energies are measured against the system's energy (a column that is still
+# tiny, such as the artificial-stress work in the first steps of contact, would
+# otherwise compare its round-off with itself).
+e_total = max(abs(float(r[a[0].index("total_energy_J")])) for r in a[1:])
 for k, (ca, cb) in enumerate(zip(*cols)):
-    scale = max(max(abs(v) for v in ca), 1e-300)
+    scale = max(max(abs(v) for v in ca), e_total if a[0][k].endswith("_J") else 0.0, 1e-300)
     d = max(abs(x - y) for x, y in zip(ca, cb)) / scale
     if d > worst: worst, name = d, a[0][k]
 print(f"  {len(a) - 1} rows, {na} particles, {ja['mpi_ranks']} vs {jb['mpi_ranks']} ranks: largest relative difference {worst:.2e} ({name})")
