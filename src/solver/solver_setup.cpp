@@ -81,6 +81,7 @@ static PetscErrorCode SphSettingsFromOptions(const CaseOptions *c, SphSettings *
   s->as_eps = 0.3;
   s->as_n = 4.0;
   s->fail_damage = 0.99;
+  s->crack_band = 1.0;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "SPH", "rcimpact");
   PetscCall(PetscOptionsEList("-sph_kernel", "SPH kernel", "", SphKernelNames, 2, SphKernelNames[kernel], &kernel, nullptr));
   PetscCall(PetscOptionsEList("-sph_momentum", "Stress term of the momentum equation", "", SphMomentumNames, 2, SphMomentumNames[form],
@@ -91,7 +92,10 @@ static PetscErrorCode SphSettingsFromOptions(const CaseOptions *c, SphSettings *
   PetscCall(PetscOptionsReal("-sph_as_n", "Artificial stress exponent", "", s->as_n, &s->as_n, nullptr));
   PetscCall(PetscOptionsReal("-sph_fail_damage", "Damage at which a particle is failed (compression only)", "", s->fail_damage,
                              &s->fail_damage, nullptr));
+  PetscCall(PetscOptionsReal("-sph_crack_band", "Crack-band width of the concrete's fracture-energy regularisation / particle spacing",
+                             "", s->crack_band, &s->crack_band, nullptr));
   PetscOptionsEnd();
+  PetscCheck(s->crack_band > 0, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-sph_crack_band %g: expected > 0", s->crack_band);
   s->kernel = (int)kernel;
   s->momentum_form = (int)form;
   PetscCheck(s->av_alpha >= 0 && s->av_beta >= 0, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
@@ -147,7 +151,7 @@ PetscErrorCode SolverCreate(Model *m, Solver *s)
   PetscCall(SolverSettingsFromOptions(&s->set));
   PetscCall(SphSettingsFromOptions(c, &s->sph));
   s->concrete = m->concrete;
-  s->particle_size = c->sph_spacing;
+  s->particle_size = s->sph.crack_band * c->sph_spacing;
 
   PetscCall(PetscLogEventRegister("RcNeighbors", DM_CLASSID, &s->ev_neighbors));
   PetscCall(PetscLogEventRegister("RcSphRates", DM_CLASSID, &s->ev_rates));

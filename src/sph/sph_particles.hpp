@@ -64,4 +64,5 @@ struct SphSettings {
   double as_n;        // artificial-stress exponent
   double fail_damage; // damage at and above which a particle is failed (compression only)
   int momentum_form;  // SphMomentumForm
+  double crack_band;  // crack-band width of the concrete's softening / spacing (host set-up only)
 };
