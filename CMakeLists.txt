@@ -94,6 +94,11 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/src/point_main.cpp)
   set_target_properties(rcimpact-point PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 
+# Benchmark of the host SPH pair passes (not built by default: make bench_sph).
+add_executable(bench_sph EXCLUDE_FROM_ALL tests/bench/bench_sph.cpp)
+target_link_libraries(bench_sph PRIVATE rcimpact_lib)
+set_target_properties(bench_sph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 # ---------------------------------------------------------------- tests
 enable_testing()
 # OpenMPI refuses to run as root without these; set per test, never globally.

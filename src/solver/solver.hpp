@@ -23,6 +23,7 @@
 #include "model/model.hpp"
 #include "solver/halo.hpp"
 #include "sph/neighbor_list.hpp"
+#include "sph/sph_host_cluster.hpp"
 #include "sph/sph_particles.hpp"
 
 struct SolverSettings {
@@ -81,6 +82,7 @@ struct Solver {
   std::vector<double> side, id, vol0;
   SphParticles P{};
   NeighborList nl;
+  SphClusterWork cluster_work; // host SIMD momentum pass (sph_host_cluster.hpp)
   double particle_size = 0; // m, for the concrete model's regularisation
 
   std::vector<BodyState> bodies; // same order as model->bodies

@@ -5,6 +5,7 @@
 #include "fem/fem_host.hpp"
 #include "solver/solver.hpp"
 #include "sph/sph_host.hpp"
+#include "sph/sph_host_cluster.hpp"
 
 PetscErrorCode SolverStableDt(Solver *s, double *dt, std::string *limiter)
 {
@@ -62,12 +63,13 @@ PetscErrorCode SolverStep(Solver *s)
   // ---- neighbours
   PetscCall(PetscLogEventBegin(s->ev_neighbors, 0, 0, 0, 0));
   PetscCall(SolverNeighbors(s)); // MPI: ghost refresh, migration, lists (halo.cpp)
-  const NeighborView nb = NeighborListGetView(s->nl);
+  // host SIMD pair passes over the cluster lists (sph_host_cluster.hpp)
+  const SphClusterView nb = NeighborListGetClusterView(s->nl);
   PetscCall(PetscLogEventEnd(s->ev_neighbors, 0, 0, 0, 0));
 
   // ---- SPH rates, density, stress
   PetscCall(PetscLogEventBegin(s->ev_rates, 0, 0, 0, 0));
-  status = SphComputeRates(s->sph, nb, P, nullptr);
+  status = SphComputeRatesCluster(s->sph, nb, P, nullptr);
   PetscCall(CheckStatus(s, status, "the SPH rates", -1));
   for (int i = 0; i < P.n_owned; ++i) P.rho[i] += dts * P.drho[i];
   PetscCall(PetscLogEventEnd(s->ev_rates, 0, 0, 0, 0));
@@ -112,7 +114,7 @@ PetscErrorCode SolverStep(Solver *s)
   double av_pw = 0, as_pw = 0;
   // With dt_kick the viscosity and artificial-stress powers are the exact work
   // of those forces over the coming kick (they need fext in place: above).
-  status = SphComputeAcceleration(s->sph, nb, dtv, P, &av_pw, &as_pw);
+  status = SphComputeAccelerationCluster(s->sph, nb, dtv, P, &s->cluster_work, &av_pw, &as_pw);
   PetscCall(CheckStatus(s, status, "the SPH momentum pass", -1));
   s->e.av += dtv * av_pw;
   s->e.as += dtv * as_pw;

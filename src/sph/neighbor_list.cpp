@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
 namespace {
 // Upper bound of cells per particle: when the bounding box is much larger than
@@ -27,6 +29,10 @@ PetscErrorCode NeighborListBuild(NeighborList *nl, int n_owned, int n_total, con
   nl->x_build.assign(x, x + 3 * (size_t)n_total);
   nl->offsets.assign((size_t)n_owned + 1, 0);
   nl->indices.clear();
+  // at most one cluster a particle (fewer when the grouping fills them)
+  nl->cluster_members.assign((size_t)SPH_CLUSTER_SIZE * n_owned, -1);
+  nl->cluster_offsets.assign((size_t)n_owned + 1, 0);
+  nl->cluster_indices.clear();
   if (n_total == 0) PetscFunctionReturn(0);
 
   double lo[3], hi[3];
@@ -96,6 +102,64 @@ PetscErrorCode NeighborListBuild(NeighborList *nl, int n_owned, int n_total, con
                "Neighbour list: more than 2^31 pairs on one rank; use more ranks");
     nl->offsets[i + 1] = (int)nl->indices.size();
   }
+  // Clusters: seeds taken in the Morton order of cells of radius/2, each
+  // with its SPH_CLUSTER_SIZE - 1 nearest unassigned listed neighbours (owned);
+  // a cluster's list is the sorted union of its members' lists.
+  {
+    const double minv = 2.0 / radius;
+    std::vector<std::pair<uint64_t, int>> key(n_owned);
+    for (int i = 0; i < n_owned; ++i) {
+      uint64_t code = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double t = (x[3 * i + d] - lo[d]) * minv;
+        const uint64_t q = t < 0.0 ? 0 : (t > 2097151.0 ? 2097151 : (uint64_t)t); // 21 bits an axis
+        for (int bit = 0; bit < 21; ++bit) code |= ((q >> bit) & 1ull) << (3 * bit + d);
+      }
+      key[i] = {code, i};
+    }
+    std::sort(key.begin(), key.end());
+    std::vector<char> taken(n_owned, 0);
+    size_t next = 0;
+    for (const auto &kv : key) {
+      const int seed = kv.second;
+      if (taken[seed]) continue;
+      taken[seed] = 1;
+      int *m = nl->cluster_members.data() + next;
+      m[0] = seed;
+      // the nearest unassigned owned neighbours, kept sorted by distance
+      constexpr int K = SPH_CLUSTER_SIZE - 1;
+      double best_r2[K];
+      int best[K], nbest = 0;
+      for (int k = nl->offsets[seed]; k < nl->offsets[seed + 1]; ++k) {
+        const int j = nl->indices[k];
+        if (j >= n_owned || taken[j]) continue;
+        double r2 = 0.0;
+        for (int d = 0; d < 3; ++d) r2 += (x[3 * j + d] - x[3 * seed + d]) * (x[3 * j + d] - x[3 * seed + d]);
+        if (nbest == K && !(r2 < best_r2[K - 1])) continue;
+        int pos = nbest < K ? nbest++ : K - 1;
+        for (; pos > 0 && r2 < best_r2[pos - 1]; --pos) best_r2[pos] = best_r2[pos - 1], best[pos] = best[pos - 1];
+        best_r2[pos] = r2, best[pos] = j;
+      }
+      for (int l = 0; l < nbest; ++l) m[l + 1] = best[l], taken[best[l]] = 1;
+      next += SPH_CLUSTER_SIZE;
+    }
+    nl->cluster_members.resize(next);
+    nl->cluster_offsets.resize(next / SPH_CLUSTER_SIZE + 1);
+  }
+  const int n_clusters_used = (int)nl->cluster_offsets.size() - 1;
+  nl->cluster_indices.reserve(nl->indices.size() / 2 + 64);
+  for (int c = 0; c < n_clusters_used; ++c) {
+    const size_t begin = nl->cluster_indices.size();
+    for (int l = 0; l < SPH_CLUSTER_SIZE; ++l) {
+      const int i = nl->cluster_members[(size_t)SPH_CLUSTER_SIZE * c + l];
+      if (i >= 0) nl->cluster_indices.insert(nl->cluster_indices.end(), nl->indices.begin() + nl->offsets[i], nl->indices.begin() + nl->offsets[i + 1]);
+    }
+    std::sort(nl->cluster_indices.begin() + begin, nl->cluster_indices.end());
+    nl->cluster_indices.erase(std::unique(nl->cluster_indices.begin() + begin, nl->cluster_indices.end()), nl->cluster_indices.end());
+    PetscCheck(nl->cluster_indices.size() < (size_t)2147483647, PETSC_COMM_SELF, PETSC_ERR_SUP,
+               "Neighbour list: more than 2^31 cluster entries on one rank; use more ranks");
+    nl->cluster_offsets[c + 1] = (int)nl->cluster_indices.size();
+  }
   PetscFunctionReturn(0);
 }
 
@@ -121,7 +185,20 @@ NeighborView NeighborListGetView(const NeighborList &nl)
   return v;
 }
 
+SphClusterView NeighborListGetClusterView(const NeighborList &nl)
+{
+  SphClusterView v;
+  v.n_owned = nl.n_owned;
+  v.n_clusters = (int)nl.cluster_offsets.size() - 1;
+  v.members = nl.cluster_members.data();
+  v.offsets = nl.cluster_offsets.data();
+  v.indices = nl.cluster_indices.data();
+  return v;
+}
+
 size_t NeighborListBytes(const NeighborList &nl)
 {
-  return nl.offsets.size() * sizeof(int) + nl.indices.size() * sizeof(int) + nl.x_build.size() * sizeof(double);
+  return (nl.offsets.size() + nl.indices.size() + nl.cluster_members.size() + nl.cluster_offsets.size() + nl.cluster_indices.size()) *
+             sizeof(int) +
+         nl.x_build.size() * sizeof(double);
 }

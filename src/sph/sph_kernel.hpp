@@ -50,25 +50,34 @@ RC_HDI SphKernelConsts SphKernelSetup(int kernel, double h)
 // kernel known at compile time (the pair loops are instantiated per kernel).
 // No branches (selects only): (.)_+ clamps make W = F = 0 beyond 2h, so pairs
 // of the list skin cost no misprediction and the loops can be vectorised.
-template <int KERNEL>
-RC_HDI void SphKernelEvalT(const SphKernelConsts &k, double r, double *W, double *F)
+// T is double here and on the device; the host SIMD loops
+// (sph_host_cluster.cpp) pass GCC vectors of doubles and get, lane by lane,
+// the same arithmetic.
+template <int KERNEL, class T>
+RC_HDI void SphKernelEvalV(const SphKernelConsts &k, T r, T *W, T *F)
 {
-  const double q = r * k.hinv;
+  const T q = r * k.hinv;
   if (KERNEL == SPH_KERNEL_CUBIC_SPLINE) {
     // W = cw ((2-q)_+^3 / 4 - (1-q)_+^3), the two pieces in one formula; F by
     // selects between expressions that are safe everywhere (no division by q < 1)
-    const double a = 2.0 - q, b = 1.0 - q;
-    const double t2 = a > 0.0 ? a : 0.0, t1 = b > 0.0 ? b : 0.0;
+    const T a = 2.0 - q, b = 1.0 - q;
+    const T t2 = a > 0.0 ? a : 0.0, t1 = b > 0.0 ? b : 0.0;
     *W = k.cw * (0.25 * t2 * t2 * t2 - t1 * t1 * t1);
-    const double qs = q > 1.0 ? q : 1.0;
+    const T qs = q > 1.0 ? q : 1.0;
     *F = q < 1.0 ? k.cf * (-3.0 + 2.25 * q) : -k.cf * 0.75 * t2 * t2 / qs;
     return;
   }
-  const double t0 = 1.0 - 0.5 * q;
-  const double t = t0 > 0.0 ? t0 : 0.0; // not fmax: gcc calls libm for it (NaN rules), spilling every register
-  const double t3 = t * t * t;
+  const T t0 = 1.0 - 0.5 * q;
+  const T t = t0 > 0.0 ? t0 : 0.0; // not fmax: gcc calls libm for it (NaN rules), spilling every register
+  const T t3 = t * t * t;
   *W = k.cw * t3 * t * (2.0 * q + 1.0);
   *F = k.cf * t3;
+}
+
+template <int KERNEL>
+RC_HDI void SphKernelEvalT(const SphKernelConsts &k, double r, double *W, double *F)
+{
+  SphKernelEvalV<KERNEL, double>(k, r, W, F);
 }
 
 RC_HDI void SphKernelEval(const SphKernelConsts &k, double r, double *W, double *F)

@@ -108,6 +108,35 @@ RC_HDI void SphEffectiveStress(const double sig[6], double failed, double out[6]
 // Prepass of both pair passes, for i in [0, n_total): V_i = m_i / rho_i.
 RC_HDI void SphVolumeKernel(const SphParticles &p, int i) { p.vol[i] = p.mass[i] / p.rho[i]; }
 
+// Rest of the rates kernel once the pair sums of particle i are complete:
+// A (symmetric, full 3x3) and B (row major); shared by the gather loop below
+// and the host SIMD loop (sph_host_cluster.cpp), so both do the same arithmetic.
+RC_HDI int SphRatesFinish(const SphParticles &p, int i, const double A[9], const double b[9], int *uncorrected)
+{
+  const double tr3 = (A[0] + A[4] + A[8]) / 3.0;
+  double Ainv[9];
+  double *L = p.L + 9 * i;
+  const double det = Mat3Det(A);
+  if (tr3 > 0.0 && det > SPH_CORRECTION_MIN_RATIO * tr3 * tr3 * tr3 && Mat3Inverse(A, Ainv) != 0.0) {
+    Mat3Mul(b, Ainv, L);
+    *uncorrected = 0;
+  } else {
+    for (int k = 0; k < 9; ++k) L[k] = b[k], Ainv[k] = (k % 4 == 0) ? 1.0 : 0.0;
+    *uncorrected = 1;
+  }
+  if (p.ainv) {
+    double *ai = p.ainv + 6 * i;
+    ai[SXX] = Ainv[0], ai[SYY] = Ainv[4], ai[SZZ] = Ainv[8];
+    ai[SXY] = 0.5 * (Ainv[1] + Ainv[3]), ai[SYZ] = 0.5 * (Ainv[5] + Ainv[7]), ai[SZX] = 0.5 * (Ainv[2] + Ainv[6]);
+  }
+  const double trL = L[0] + L[4] + L[8];
+  p.drho[i] = -p.rho[i] * trL;
+  int status = RC_STATUS_OK;
+  for (int k = 0; k < 9; ++k)
+    if (!IsFinite(L[k])) status |= RC_STATUS_NAN;
+  return status;
+}
+
 // Velocity gradient and density rate of owned particle i:
 //   A_i = sum_j V_j (x_j - x_i) (x) gradW_ij   (symmetric, positive)
 //   B_i = sum_j V_j (v_j - v_i) (x) gradW_ij
@@ -145,28 +174,7 @@ RC_HDI int SphRatesKernelT(const SphKernelConsts &kc, const SphParticles &p, con
   }
   const double A[9] = {axx, axy, azx, axy, ayy, ayz, azx, ayz, azz};
   const double b[9] = {b0, b1, b2, b3, b4, b5, b6, b7, b8};
-  const double tr3 = (axx + ayy + azz) / 3.0;
-  double Ainv[9];
-  double *L = p.L + 9 * i;
-  const double det = Mat3Det(A);
-  if (tr3 > 0.0 && det > SPH_CORRECTION_MIN_RATIO * tr3 * tr3 * tr3 && Mat3Inverse(A, Ainv) != 0.0) {
-    Mat3Mul(b, Ainv, L);
-    *uncorrected = 0;
-  } else {
-    for (int k = 0; k < 9; ++k) L[k] = b[k], Ainv[k] = (k % 4 == 0) ? 1.0 : 0.0;
-    *uncorrected = 1;
-  }
-  if (p.ainv) {
-    double *ai = p.ainv + 6 * i;
-    ai[SXX] = Ainv[0], ai[SYY] = Ainv[4], ai[SZZ] = Ainv[8];
-    ai[SXY] = 0.5 * (Ainv[1] + Ainv[3]), ai[SYZ] = 0.5 * (Ainv[5] + Ainv[7]), ai[SZX] = 0.5 * (Ainv[2] + Ainv[6]);
-  }
-  const double trL = L[0] + L[4] + L[8];
-  p.drho[i] = -p.rho[i] * trL;
-  int status = RC_STATUS_OK;
-  for (int k = 0; k < 9; ++k)
-    if (!IsFinite(L[k])) status |= RC_STATUS_NAN;
-  return status;
+  return SphRatesFinish(p, i, A, b, uncorrected);
 }
 
 RC_HDI int SphRatesKernel(const SphKernelConsts &kc, const SphParticles &p, const NeighborView &nb, int i, int *uncorrected)
@@ -242,6 +250,59 @@ RC_HDI void SphMomentumPrepKernel(const SphSettings &s, const SphParticles &p, i
 
 // Artificial-stress variants of the momentum pair loop (chosen once per launch).
 enum SphAsMode : int { SPH_AS_OFF = 0, SPH_AS_N4 = 1, SPH_AS_POW = 2 };
+
+// Pair sums of the momentum pass of one particle, in this order (SphMomentumKernelT):
+// gs (3), a (3), gr (3), as (3), av (3), pav.
+enum { SPH_MOM_SUMS = 16 };
+
+// Rest of the momentum kernel once the pair sums of particle i are complete;
+// shared by the gather loop below and the host SIMD loop
+// (sph_host_cluster.cpp), so both do the same arithmetic.
+template <int FORM, int ASM>
+RC_HDI int SphMomentumFinish(double dt_kick, const SphParticles &p, int i, const double sums[SPH_MOM_SUMS], double *p_av, double *p_as)
+{
+  const double *SPH_RESTRICT tsym = p.srho2;
+  const double *SPH_RESTRICT tcor = p.scorr;
+  const double *SPH_RESTRICT asr = p.as_r;
+  const double gsx = sums[0], gsy = sums[1], gsz = sums[2];
+  double ax = sums[3], ay = sums[4], az = sums[5];
+  const double grx = sums[6], gry = sums[7], grz = sums[8];
+  double asx = sums[9], asy = sums[10], asz = sums[11];
+  const double avx = sums[12], avy = sums[13], avz = sums[14], pav = sums[15];
+  const double rhoi = p.rho[i], ui = p.v[3 * i], vi = p.v[3 * i + 1], wi = p.v[3 * i + 2];
+  // own stress part T_i . gs
+  if (FORM == SPH_MOMENTUM_CORRECTED) {
+    const double *Si = tcor + 9 * i;
+    const double ri = 1.0 / rhoi;
+    ax = ri * (ax + Si[0] * gsx + Si[1] * gsy + Si[2] * gsz);
+    ay = ri * (ay + Si[3] * gsx + Si[4] * gsy + Si[5] * gsz);
+    az = ri * (az + Si[6] * gsx + Si[7] * gsy + Si[8] * gsz);
+  } else {
+    const double *Ti = tsym + 6 * i;
+    ax += Ti[SXX] * gsx + Ti[SXY] * gsy + Ti[SZX] * gsz;
+    ay += Ti[SXY] * gsx + Ti[SYY] * gsy + Ti[SYZ] * gsz;
+    az += Ti[SZX] * gsx + Ti[SYZ] * gsy + Ti[SZZ] * gsz;
+  }
+  if (ASM != SPH_AS_OFF) {
+    const double *Ri = asr + 6 * i;
+    asx += Ri[SXX] * grx + Ri[SXY] * gry + Ri[SZX] * grz;
+    asy += Ri[SXY] * grx + Ri[SYY] * gry + Ri[SYZ] * grz;
+    asz += Ri[SZX] * grx + Ri[SYZ] * gry + Ri[SZZ] * grz;
+  }
+  ax += avx + asx, ay += avy + asy, az += avz + asz;
+  p.acc[3 * i] = ax;
+  p.acc[3 * i + 1] = ay;
+  p.acc[3 * i + 2] = az;
+  const double mi = p.mass[i];
+  double atx = ax, aty = ay, atz = az; // total acceleration for the kick term
+  if (p.fext) atx += p.fext[3 * i] / mi, aty += p.fext[3 * i + 1] / mi, atz += p.fext[3 * i + 2] / mi;
+  const double kick = 0.5 * dt_kick * mi;
+  *p_av = 0.5 * mi * pav - kick * (avx * atx + avy * aty + avz * atz);
+  // artificial stress: the work of its force on particle i (the sum over
+  // particles equals the pairwise form, as every pair term is antisymmetric)
+  *p_as = -mi * (asx * ui + asy * vi + asz * wi) - kick * (asx * atx + asy * aty + asz * atz);
+  return IsFinite(ax) && IsFinite(ay) && IsFinite(az) ? RC_STATUS_OK : RC_STATUS_NAN;
+}
 
 // Acceleration of owned particle i:
 //   acc_i = sum_j [ stress term + m_j ( f_ij^n (R_i + R_j) - Pi_ij I ) ] . gradW_ij
@@ -337,38 +398,8 @@ RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, d
     pav += mpi * (du * gx + dv * gy + dw * gz);
     avx -= mpi * gx, avy -= mpi * gy, avz -= mpi * gz;
   }
-  // own stress part T_i . gs
-  if (FORM == SPH_MOMENTUM_CORRECTED) {
-    const double *Si = tcor + 9 * i;
-    const double ri = 1.0 / rhoi;
-    ax = ri * (ax + Si[0] * gsx + Si[1] * gsy + Si[2] * gsz);
-    ay = ri * (ay + Si[3] * gsx + Si[4] * gsy + Si[5] * gsz);
-    az = ri * (az + Si[6] * gsx + Si[7] * gsy + Si[8] * gsz);
-  } else {
-    const double *Ti = tsym + 6 * i;
-    ax += Ti[SXX] * gsx + Ti[SXY] * gsy + Ti[SZX] * gsz;
-    ay += Ti[SXY] * gsx + Ti[SYY] * gsy + Ti[SYZ] * gsz;
-    az += Ti[SZX] * gsx + Ti[SYZ] * gsy + Ti[SZZ] * gsz;
-  }
-  if (ASM != SPH_AS_OFF) {
-    const double *Ri = asr + 6 * i;
-    asx += Ri[SXX] * grx + Ri[SXY] * gry + Ri[SZX] * grz;
-    asy += Ri[SXY] * grx + Ri[SYY] * gry + Ri[SYZ] * grz;
-    asz += Ri[SZX] * grx + Ri[SYZ] * gry + Ri[SZZ] * grz;
-  }
-  ax += avx + asx, ay += avy + asy, az += avz + asz;
-  p.acc[3 * i] = ax;
-  p.acc[3 * i + 1] = ay;
-  p.acc[3 * i + 2] = az;
-  const double mi = mass[i];
-  double atx = ax, aty = ay, atz = az; // total acceleration for the kick term
-  if (p.fext) atx += p.fext[3 * i] / mi, aty += p.fext[3 * i + 1] / mi, atz += p.fext[3 * i + 2] / mi;
-  const double kick = 0.5 * dt_kick * mi;
-  *p_av = 0.5 * mi * pav - kick * (avx * atx + avy * aty + avz * atz);
-  // artificial stress: the work of its force on particle i (the sum over
-  // particles equals the pairwise form, as every pair term is antisymmetric)
-  *p_as = -mi * (asx * ui + asy * vi + asz * wi) - kick * (asx * atx + asy * aty + asz * atz);
-  return IsFinite(ax) && IsFinite(ay) && IsFinite(az) ? RC_STATUS_OK : RC_STATUS_NAN;
+  const double sums[SPH_MOM_SUMS] = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
+  return SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, p_av, p_as);
 }
 
 template <int FORM, int KERNEL>

@@ -1,0 +1,35 @@
+// Host SIMD form of the two SPH pair passes, over cluster lists
+// (NeighborListGetClusterView): the up to SPH_CLUSTER_SIZE members of a
+// cluster of nearby owned particles run in the lanes of one vector, and each
+// neighbour j of the cluster's list is loaded once (broadcast) for all lanes.
+//
+// Lane by lane the arithmetic is that of the gather kernels of
+// sph_pair_kern.hpp (SphRatesKernelT, SphMomentumKernelT: the same
+// expressions in the same order, SphKernelEvalV, and the shared
+// SphRatesFinish / SphMomentumFinish). A member meets, besides its own
+// neighbours (in the same ascending order), particles beyond its support
+// (W = F = 0) and itself (dx = 0): their terms are exact zeros, so each
+// member's sums are those of its gather loop. The results equal those of
+// SphComputeRates / SphComputeAcceleration whenever those run their loops in
+// order (the default build); tests/unit/test_sph_cluster.cpp compares them.
+//
+// Contract as in sph_host.hpp (same inputs, outputs, status flags). The power
+// sums run over the particles in index order (as the gather loops), not in
+// cluster order, so that they do not depend on where the lists were built
+// (a restart rebuilds them: the restart test compares to the bit).
+#pragma once
+
+#include <vector>
+
+#include "sph/neighbor_list.hpp"
+#include "sph/sph_particles.hpp"
+
+// Per-particle powers of the momentum pass, kept between steps.
+struct SphClusterWork {
+  std::vector<double> power; // [2 n_owned] viscosity, artificial stress
+};
+
+int SphComputeRatesCluster(const SphSettings &s, const SphClusterView &clusters, SphParticles &p, int *n_uncorrected);
+
+int SphComputeAccelerationCluster(const SphSettings &s, const SphClusterView &clusters, double dt_kick, SphParticles &p,
+                                  SphClusterWork *w, double *av_power_sum, double *as_power_sum);
