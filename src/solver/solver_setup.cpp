@@ -19,12 +19,25 @@ PetscErrorCode SolverSettingsFromOptions(SolverSettings *s)
   s->sph_cfl = 0.4; // particles: h/(c+|v|) with a margin for the Wendland kernel's support of 2h
   s->dt_check_interval = 50;
   s->gravity = 9.81;
-  s->skin_factor = 0.3;
   s->energy_error_max = 0.05;
   s->energy_error_ref_floor = 1e-3;
   s->monitor_interval = 0;
   s->bond = PETSC_TRUE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Time integration", "rcimpact");
+  {
+    // CUDA backend: -backend (its own -cuda_* options are read by CudaBackendSetup)
+    static const char *const backends[] = {"host", "cuda"};
+    PetscInt backend = s->backend;
+    PetscCall(PetscOptionsEList("-backend", "Where the step runs: host (CPU) or cuda (one GPU)", "", backends, 2, backends[backend], &backend,
+                                nullptr));
+    s->backend = (int)backend;
+  }
+  // Neighbour-list skin: results do not depend on it (listed pairs beyond 2h
+  // add exact zeros), only the cost does. The host passes pay for every
+  // listed pair at each step and a rebuild takes about three steps, so a thin
+  // skin pays (rebuilt every few hundred steps at 2 m/s); the CUDA backend
+  // keeps the wider skin (its rebuilds also redo the contact search on the host).
+  s->skin_factor = s->backend == SOLVER_BACKEND_CUDA ? 0.3 : 0.15;
   PetscCall(PetscOptionsReal("-cfl", "Safety factor on the element, contact and bond stable steps", "", s->cfl, &s->cfl, nullptr));
   PetscCall(PetscOptionsReal("-sph_cfl", "Safety factor on the particle stable step h/(c+|v|)", "", s->sph_cfl, &s->sph_cfl, nullptr));
   PetscCall(PetscOptionsReal("-dt", "Fixed time step (s); refused above the stable limit. 0: the stable step", "", s->dt_fixed, &s->dt_fixed,
@@ -43,14 +56,6 @@ PetscErrorCode SolverSettingsFromOptions(SolverSettings *s)
   PetscCall(PetscOptionsString("-restart", "Checkpoint file to continue from", "", "", s->restart, sizeof(s->restart), nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "Stop after this many steps (0: run to -final_time)", "", s->max_steps, &s->max_steps, nullptr));
   PetscCall(PetscOptionsBool("-bond", "Bond the bar cage to the concrete (bond-slip law)", "", s->bond, &s->bond, nullptr));
-  {
-    // CUDA backend: -backend (its own -cuda_* options are read by CudaBackendSetup)
-    static const char *const backends[] = {"host", "cuda"};
-    PetscInt backend = s->backend;
-    PetscCall(PetscOptionsEList("-backend", "Where the step runs: host (CPU) or cuda (one GPU)", "", backends, 2, backends[backend], &backend,
-                                nullptr));
-    s->backend = (int)backend;
-  }
   PetscOptionsEnd();
   PetscCheck(s->cfl > 0 && s->cfl <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-cfl %g: expected 0 < cfl <= 1", s->cfl);
   PetscCheck(s->sph_cfl > 0 && s->sph_cfl <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g: expected 0 < sph_cfl <= 1",
