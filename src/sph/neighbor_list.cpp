@@ -148,14 +148,19 @@ PetscErrorCode NeighborListBuild(NeighborList *nl, int n_owned, int n_total, con
   }
   const int n_clusters_used = (int)nl->cluster_offsets.size() - 1;
   nl->cluster_indices.reserve(nl->indices.size() / 2 + 64);
+  std::vector<int> &ma = nl->cell_of, &mb = nl->cell_items; // scratch (the cell list is no longer needed)
   for (int c = 0; c < n_clusters_used; ++c) {
-    const size_t begin = nl->cluster_indices.size();
+    // union of the members' sorted lists by pairwise merges
+    ma.clear();
     for (int l = 0; l < SPH_CLUSTER_SIZE; ++l) {
       const int i = nl->cluster_members[(size_t)SPH_CLUSTER_SIZE * c + l];
-      if (i >= 0) nl->cluster_indices.insert(nl->cluster_indices.end(), nl->indices.begin() + nl->offsets[i], nl->indices.begin() + nl->offsets[i + 1]);
+      if (i < 0) continue;
+      const int *b = nl->indices.data() + nl->offsets[i], *e = nl->indices.data() + nl->offsets[i + 1];
+      mb.resize(ma.size() + (e - b));
+      mb.erase(std::set_union(ma.begin(), ma.end(), b, e, mb.begin()), mb.end());
+      ma.swap(mb);
     }
-    std::sort(nl->cluster_indices.begin() + begin, nl->cluster_indices.end());
-    nl->cluster_indices.erase(std::unique(nl->cluster_indices.begin() + begin, nl->cluster_indices.end()), nl->cluster_indices.end());
+    nl->cluster_indices.insert(nl->cluster_indices.end(), ma.begin(), ma.end());
     PetscCheck(nl->cluster_indices.size() < (size_t)2147483647, PETSC_COMM_SELF, PETSC_ERR_SUP,
                "Neighbour list: more than 2^31 cluster entries on one rank; use more ranks");
     nl->cluster_offsets[c + 1] = (int)nl->cluster_indices.size();
