@@ -367,14 +367,49 @@ void BondApplyNode(BondInterface *bi, int a, const double u_c[3], const double v
   res->slip_max = std::max(res->slip_max, std::fabs(out.slip));
 }
 
+// The host loops below form the sums of BondConcreteMotion (bond_kern.hpp)
+// term for term, in its order, from the particle displacements x - x0 taken
+// once per particle instead of once per stencil entry (the same differences:
+// identical results, fewer loads; a particle is in ~25 stencils).
+namespace {
+void ParticleDisplacements(const SphParticles &P, std::vector<double> &u)
+{
+  u.resize(3 * (size_t)P.n_total);
+  for (size_t k = 0; k < 3 * (size_t)P.n_total; ++k) u[k] = P.x[k] - P.x0[k];
+}
+
+void ConcreteMotion(int nnb, const int *nbr, const double *w, const double *pu, const double *pv, double u_c[3], double v_c[3])
+{
+  for (int d = 0; d < 3; ++d) u_c[d] = v_c[d] = 0.0;
+  for (int i = 0; i < nnb; ++i) {
+    const int j = nbr[i];
+    for (int d = 0; d < 3; ++d) {
+      u_c[d] += w[i] * pu[3 * j + d];
+      v_c[d] += w[i] * pv[3 * j + d];
+    }
+  }
+}
+
+// v_c of BondConcreteMotion alone (the work increment needs no u_c).
+void ConcreteVelocity(int nnb, const int *nbr, const double *w, const double *pv, double v_c[3])
+{
+  for (int d = 0; d < 3; ++d) v_c[d] = 0.0;
+  for (int i = 0; i < nnb; ++i) {
+    const int j = nbr[i];
+    for (int d = 0; d < 3; ++d) v_c[d] += w[i] * pv[3 * j + d];
+  }
+}
+} // namespace
+
 PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res)
 {
   PetscFunctionBeginUser;
   std::memset(res, 0, sizeof(*res));
+  ParticleDisplacements(P, bi->u_work);
   for (int a = 0; a < bi->nb; ++a) {
     const int j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
     double u_c[3], v_c[3];
-    BondConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], P.x, P.x0, P.v, u_c, v_c);
+    ConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], bi->u_work.data(), P.v, u_c, v_c);
     BondApplyNode(bi, a, u_c, v_c, P, bar, res);
   }
   PetscFunctionReturn(0);
@@ -386,8 +421,8 @@ PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P,
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {
     const int n = bi.node[a], j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    double u_c[3], v_c[3];
-    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], P.x, P.x0, P.v, u_c, v_c);
+    double v_c[3];
+    ConcreteVelocity(nn, &bi.nbr[j0], &bi.w[j0], P.v, v_c);
     for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (bar.v[3 * n + d] - v_c[d]);
   }
   *dW = wsum * dt;

@@ -86,6 +86,7 @@ struct BondInterface {
   std::vector<double> w;      // Shepard weights (sum 1 per node)
   std::vector<BondHist> hist; // [nb]
   std::vector<double> F;      // [3 nb] force on each node at the last BondApply, N
+  std::vector<double> u_work; // [3 n_total] scratch of BondApply: particle displacements x - x0
 };
 
 // node[nb]: bar nodes to bond; tangent[3 nb]: bar axis at each (normalised
