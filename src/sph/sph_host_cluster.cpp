@@ -18,16 +18,18 @@
 #include "sph/sph_pair_kern.hpp"
 
 namespace {
+// Four lanes (AVX2, the x86-64-v3 build). Measured on the development VM:
+// eight-lane AVX-512 clusters (-march=x86-64-v4) were no faster (fewer of the
+// lanes do work in a larger cluster, and the wide units run slower).
 constexpr int VL = SPH_CLUSTER_SIZE;
-typedef double vd __attribute__((vector_size(VL * sizeof(double))));
+static_assert(VL == 4, "Sqrt below is written for four lanes");
+typedef double vd __attribute__((vector_size(VL * sizeof(double)))); // GCC/Clang vector of doubles
 
-typedef double vd4 __attribute__((vector_size(4 * sizeof(double))));
 #if defined(__AVX__)
-inline vd4 Sqrt(vd4 a) { return _mm256_sqrt_pd(a); }
+inline vd Sqrt(vd a) { return _mm256_sqrt_pd(a); }
 #else
-inline vd4 Sqrt(vd4 a) { return vd4{sqrt(a[0]), sqrt(a[1]), sqrt(a[2]), sqrt(a[3])}; }
+inline vd Sqrt(vd a) { return vd{sqrt(a[0]), sqrt(a[1]), sqrt(a[2]), sqrt(a[3])}; }
 #endif
-
 
 // The members of a cluster in its lanes; empty lanes repeat lane 0's
 // particle (their results are dropped).

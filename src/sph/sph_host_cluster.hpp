@@ -9,9 +9,17 @@
 // SphRatesFinish / SphMomentumFinish). A member meets, besides its own
 // neighbours (in the same ascending order), particles beyond its support
 // (W = F = 0) and itself (dx = 0): their terms are exact zeros, so each
-// member's sums are those of its gather loop. The results equal those of
-// SphComputeRates / SphComputeAcceleration whenever those run their loops in
-// order (the default build); tests/unit/test_sph_cluster.cpp compares them.
+// member's sums are those of its gather loop. tests/unit/test_sph_cluster.cpp
+// compares with SphComputeRates / SphComputeAcceleration on a disordered set:
+// L, drho, A^-1 agree to the bit, acc to the bit with the Wendland kernel and
+// within 2e-16 with the cubic spline, the powers within 3e-14 relative (the
+// compiler may fuse a multiply-add differently in the two places; the power
+// sums cancel).
+//
+// Cost (bench_sph, quick-start block, 2-core dev VM): 17 cycles per
+// neighbour of a cluster in the rates pass and 44 in the momentum pass, both
+// bound by the floating-point ports (38 and 87 vector operations); 61 % of
+// the lanes meet a listed neighbour.
 //
 // Contract as in sph_host.hpp (same inputs, outputs, status flags). The power
 // sums run over the particles in index order (as the gather loops), not in

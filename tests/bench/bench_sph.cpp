@@ -15,6 +15,7 @@
 #include "sph/neighbor_list.hpp"
 #include "sph/sph_host.hpp"
 #include "sph/sph_host_cluster.hpp"
+#include "sph/sph_pair_kern.hpp"
 
 namespace {
 struct Store {
@@ -92,6 +93,9 @@ int main(int argc, char **argv)
   const double t_rc = Best(reps, [&] { status |= SphComputeRatesCluster(s, clu, p, nullptr); });
   const double t_mg = Best(reps, [&] { status |= SphComputeAcceleration(s, full, 1e-7, p, &av, &as); });
   const double t_mc = Best(reps, [&] { status |= SphComputeAccelerationCluster(s, clu, 1e-7, p, &cw, &av, &as); });
+  const double t_prep = Best(reps, [&] {
+    for (int i = 0; i < p.n_total; ++i) SphMomentumPrepKernel(s, p, i);
+  });
   if (status) std::printf("status 0x%x\n", status);
   std::printf("%d particles, skin %.2f dx: %.1f listed neighbours per particle; list build %.2f ms\n", st.n, skin_factor, listed / st.n,
               1e3 * tb);
@@ -100,5 +104,7 @@ int main(int argc, char **argv)
   std::printf("| pass | gather loop ms | cluster SIMD ms | ns/particle (cluster) | speed-up |\n| --- | --- | --- | --- | --- |\n");
   std::printf("| rates | %.3f | %.3f | %.0f | %.2f |\n", 1e3 * t_rg, 1e3 * t_rc, 1e9 * t_rc / st.n, t_rg / t_rc);
   std::printf("| momentum | %.3f | %.3f | %.0f | %.2f |\n", 1e3 * t_mg, 1e3 * t_mc, 1e9 * t_mc / st.n, t_mg / t_mc);
+  std::printf("momentum prepass (in both momentum figures): %.3f ms; cluster loops %.2f ns (rates) and %.2f ns (momentum) per cluster neighbour\n",
+              1e3 * t_prep, 1e9 * t_rc / nl.cluster_indices.size(), 1e9 * (t_mc - t_prep) / nl.cluster_indices.size());
   return 0;
 }

@@ -115,7 +115,7 @@ TEST_CASE("Particles migrate across the slab boundary with their state; ghosts c
   for (int g = s.np; g < s.P.n_total; ++g) got.push_back(s.x[3 * g] * 1e3 + s.x[3 * g + 1] + 1e-3 * s.x[3 * g + 2]);
   std::sort(expect.begin(), expect.end());
   std::sort(got.begin(), got.end());
-  CHECK(s.mpi.width == Approx(2 * 1.3 * 0.025 + 0.3 * 0.025));
+  CHECK(s.mpi.width == Approx(2 * 1.3 * 0.025 + 0.15 * 0.025)); // 2h + skin (host default 0.15 spacing)
   CHECK(!got.empty());
   CHECK(got == expect);
 
