@@ -173,7 +173,8 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
       const double sums[SPH_MOM_SUMS] = {gsx[l], gsy[l], gsz[l], ax[l],  ay[l],  az[l],  grx[l], gry[l],
                                          grz[l], asx[l], asy[l], asz[l], avx[l], avy[l], avz[l], pav[l]};
       const int i = ln.m[l];
-      status |= SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, power + 2 * (size_t)i, power + 2 * (size_t)i + 1);
+      const double vel_i[3] = {ui[l], vi[l], wi[l]};
+      status |= SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, rhoi[l], mass[i], vel_i, power + 2 * (size_t)i, power + 2 * (size_t)i + 1);
     }
   }
   return status;

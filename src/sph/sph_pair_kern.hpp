@@ -258,8 +258,10 @@ enum { SPH_MOM_SUMS = 16 };
 // Rest of the momentum kernel once the pair sums of particle i are complete;
 // shared by the gather loop below and the host SIMD loop
 // (sph_host_cluster.cpp), so both do the same arithmetic.
+// rhoi, mi, vel_i: particle i's density, mass and velocity (as the loop read them).
 template <int FORM, int ASM>
-RC_HDI int SphMomentumFinish(double dt_kick, const SphParticles &p, int i, const double sums[SPH_MOM_SUMS], double *p_av, double *p_as)
+RC_HDI int SphMomentumFinish(double dt_kick, const SphParticles &p, int i, const double sums[SPH_MOM_SUMS], double rhoi, double mi,
+                             const double vel_i[3], double *p_av, double *p_as)
 {
   const double *SPH_RESTRICT tsym = p.srho2;
   const double *SPH_RESTRICT tcor = p.scorr;
@@ -269,7 +271,7 @@ RC_HDI int SphMomentumFinish(double dt_kick, const SphParticles &p, int i, const
   const double grx = sums[6], gry = sums[7], grz = sums[8];
   double asx = sums[9], asy = sums[10], asz = sums[11];
   const double avx = sums[12], avy = sums[13], avz = sums[14], pav = sums[15];
-  const double rhoi = p.rho[i], ui = p.v[3 * i], vi = p.v[3 * i + 1], wi = p.v[3 * i + 2];
+  const double ui = vel_i[0], vi = vel_i[1], wi = vel_i[2];
   // own stress part T_i . gs
   if (FORM == SPH_MOMENTUM_CORRECTED) {
     const double *Si = tcor + 9 * i;
@@ -293,7 +295,6 @@ RC_HDI int SphMomentumFinish(double dt_kick, const SphParticles &p, int i, const
   p.acc[3 * i] = ax;
   p.acc[3 * i + 1] = ay;
   p.acc[3 * i + 2] = az;
-  const double mi = p.mass[i];
   double atx = ax, aty = ay, atz = az; // total acceleration for the kick term
   if (p.fext) atx += p.fext[3 * i] / mi, aty += p.fext[3 * i + 1] / mi, atz += p.fext[3 * i + 2] / mi;
   const double kick = 0.5 * dt_kick * mi;
@@ -399,7 +400,8 @@ RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, d
     avx -= mpi * gx, avy -= mpi * gy, avz -= mpi * gz;
   }
   const double sums[SPH_MOM_SUMS] = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
-  return SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, p_av, p_as);
+  const double vel_i[3] = {ui, vi, wi};
+  return SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, rhoi, mass[i], vel_i, p_av, p_as);
 }
 
 template <int FORM, int KERNEL>
