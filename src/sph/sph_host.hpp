@@ -1,5 +1,8 @@
 // Host (CPU) loops of the SPH passes: each calls one per-particle kernel of
-// sph_pair_kern.hpp, so the CUDA launchers compute the same numbers.
+// sph_pair_kern.hpp, so the CUDA launchers compute the same numbers. The
+// solver's host step runs the two pair passes in their SIMD form instead
+// (sph_host_cluster.hpp: the same per-particle results, 2x faster); the
+// loops here are the reference the tests compare with.
 //
 // One leapfrog step (state x^n, v^{n-1/2}, stress^n, rho^n, acc^n; the solver
 // integrates v, x and rho itself):

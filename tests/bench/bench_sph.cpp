@@ -52,7 +52,7 @@ double Best(int reps, F f)
 int main(int argc, char **argv)
 {
   const int reps = argc > 1 ? std::atoi(argv[1]) : 50;
-  const double skin_factor = argc > 2 ? std::atof(argv[2]) : 0.3;
+  const double skin_factor = argc > 2 ? std::atof(argv[2]) : 0.15; // the host default -sph_skin
   const int nx = 80, ny = 7, nz = 10;
   const double dx = 0.015, rho0 = 2350.0;
   Store st;
