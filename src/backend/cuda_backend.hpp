@@ -9,7 +9,8 @@
 //   CudaBackendStep(s)             instead of SolverStep(s); advances s->t, s->step like it
 //   CudaBackendDownload(s, need)   before the loop reads host arrays: the stable dt
 //                                  (CUDA_NEED_STABLE_DT), a history row (CUDA_NEED_HISTORY),
-//                                  fields or a checkpoint (CUDA_NEED_FIELDS); it also
+//                                  fields or a checkpoint (CUDA_NEED_FIELDS), the section and
+//                                  regional-energy recorders (CUDA_NEED_SECTIONS, _REGIONS); it also
 //                                  reports a failure of the steps since the last call
 //   CudaBackendReport(s)           at the end: per-phase times (-cuda_timing) and rebuilds
 //   CudaBackendDestroy(s)          in SolverDestroy
@@ -35,7 +36,20 @@ class JsonWriter;
 // CUDA_NEED_SCRATCH: also acc, fext, vol of the last step (parity debugging).
 // CUDA_NEED_INSPECT: everything, as it is, without checking the device status
 // (after a failure, for the last fields); never fails.
-enum : unsigned { CUDA_NEED_STABLE_DT = 1u, CUDA_NEED_HISTORY = 2u, CUDA_NEED_FIELDS = 4u, CUDA_NEED_SCRATCH = 8u, CUDA_NEED_INSPECT = 16u };
+// CUDA_NEED_SECTIONS: x, rho, stress, failed of the section recorder's
+// candidate particles and the bodies' node positions and cell stresses.
+// CUDA_NEED_REGIONS: the stress-work accumulators of the particles and the
+// cage cells, which are then zeroed on the device (the regional energy
+// recorder takes them).
+enum : unsigned {
+  CUDA_NEED_STABLE_DT = 1u,
+  CUDA_NEED_HISTORY = 2u,
+  CUDA_NEED_FIELDS = 4u,
+  CUDA_NEED_SCRATCH = 8u,
+  CUDA_NEED_INSPECT = 16u,
+  CUDA_NEED_SECTIONS = 32u,
+  CUDA_NEED_REGIONS = 64u
+};
 
 // Number of usable CUDA devices (0 without CUDA support, a driver or a GPU).
 PetscErrorCode CudaBackendDeviceCount(int *count);

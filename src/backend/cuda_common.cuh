@@ -194,6 +194,9 @@ struct CudaDev {
   int *midspan = nullptr;
   double *mid_z = nullptr;
   int nmid = 0;
+  double *work = nullptr;  // [n] stress work of the regional energy recorder's interval (null while it is off)
+  int *sec_idx = nullptr;  // [nsec] section recorder's particles (gathered into bufA by a CUDA_DL_SECTIONS download)
+  int nsec = 0;
 
   // neighbour lists
   int *nl_offsets = nullptr, *nl_indices = nullptr;
@@ -208,6 +211,7 @@ struct CudaDev {
   double *bx = nullptr, *bv = nullptr, *bf = nullptr, *bmass = nullptr, *bX0 = nullptr;
   int *bfixed = nullptr, *bconn = nullptr;
   double *bstress = nullptr, *beps = nullptr, *bhg = nullptr, *bvol0 = nullptr, *bfe = nullptr;
+  double *bwork = nullptr; // [ne_total] cell stress work (regional energy recorder), where a body has it
   int *node_body = nullptr;                       // [nn_total]
   int *ne_start = nullptr, *ne_list = nullptr;    // node -> fe entries (24 e + 3 I, global), element order
   int *elem_blocks = nullptr, *node_blocks = nullptr; // [blocks]: body of each block of the segmented launches

@@ -108,7 +108,12 @@ struct CudaSetup {
   std::vector<CudaSetupContact> contacts;
   CudaSetupBond bond;
   std::vector<int> midspan; // particles whose x is brought back for the history
-  CudaScalars init;         // t, dt, dt_prev, step and energies to start from
+  // Section recorder: particles whose x, rho, stress, failed a CUDA_DL_SECTIONS
+  // download brings back (gathered on the device, no full download).
+  std::vector<int> section_particles;
+  // Regional energy recorder: P.work (host) and the bodies' fb.work, where not
+  // null, have device accumulators that the stress kernels add to.
+  CudaScalars init; // t, dt, dt_prev, step and energies to start from
 };
 
 // Candidate lists of one contact interface, built on the host
@@ -135,7 +140,10 @@ enum : unsigned {
   CUDA_DL_BODY_STATE = 1u << 3, // bodies f, stress, eps_p, hg; bond hist and F
   CUDA_DL_SCRATCH = 1u << 4,   // per-step particle arrays that survive the step: acc, fext, vol
   CUDA_DL_X = 1u << 5,         // particle positions only (host contact search)
-  CUDA_DL_ALL = 0xffu
+  CUDA_DL_SECTIONS = 1u << 6,  // section recorder: its particles' x, rho, stress, failed; every body's cell stress
+  CUDA_DL_WORK = 1u << 7,      // stress-work accumulators (particles, body cells); CUDA_DL_PARTICLES and _BODY_STATE include them
+  CUDA_DL_ALL = 0xffu,
+  CUDA_DL_WORK_ZERO = 1u << 8  // after the copies, zero the work accumulators on the device (not in CUDA_DL_ALL)
 };
 
 // A non-negative double from its bit pattern (the maxima of CudaScalars).

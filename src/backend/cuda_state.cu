@@ -15,6 +15,7 @@
 #include <cstring>
 
 #include "backend/cuda_common.cuh"
+#include "core/tensor.hpp"
 
 // ---------------------------------------------------------------- errors
 
@@ -146,6 +147,11 @@ int SetupParticles(CudaDev *dev, const CudaSetup &su)
   dev->nmid = (int)su.midspan.size();
   if (UploadVec(dev, &dev->midspan, su.midspan, "midspan particle list")) return 1;
   if (CudaDevAllocT(dev, &dev->mid_z, su.midspan.size(), "midspan positions")) return 1;
+  // recorders: the work accumulator (regional energy) and the section particles
+  if (P.work && Upload(dev, &dev->work, P.work, n, "particle stress work")) return 1;
+  dev->nsec = (int)su.section_particles.size();
+  if (dev->nsec > su.np) return CudaDevFailMsg(dev, "CUDA backend: %d section particles of %d", dev->nsec, su.np);
+  if (UploadVec(dev, &dev->sec_idx, su.section_particles, "section recorder particle list")) return 1;
   return 0;
 }
 
@@ -155,7 +161,8 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
 {
   dev->nbody = (int)su.bodies.size();
   if (dev->nbody > CUDA_MAX_BODIES) return CudaDevFailMsg(dev, "CUDA backend: %d bodies, at most %d supported", dev->nbody, CUDA_MAX_BODIES);
-  std::vector<double> X0, x, v, mass, stress, eps, hg, vol0;
+  std::vector<double> X0, x, v, mass, stress, eps, hg, vol0, work;
+  bool any_work = false;
   std::vector<int> fixed, conn, node_body;
   dev->hbodies.resize(dev->nbody);
   int nn = 0, ne = 0;
@@ -177,6 +184,8 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
     if (!fb.hg) return CudaDevFailMsg(dev, "CUDA backend: body %d has no hourglass storage", b);
     hg.insert(hg.end(), fb.hg, fb.hg + 12 * fb.ne);
     vol0.insert(vol0.end(), fb.vol0, fb.vol0 + fb.ne);
+    if (fb.work) work.insert(work.end(), fb.work, fb.work + fb.ne), any_work = true;
+    else work.insert(work.end(), fb.ne, 0.0);
     node_body.insert(node_body.end(), fb.nn, b);
     nn += fb.nn, ne += fb.ne;
   }
@@ -192,6 +201,7 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
   if (UploadVec(dev, &dev->beps, eps, "body plastic strains")) return 1;
   if (UploadVec(dev, &dev->bhg, hg, "body hourglass forces")) return 1;
   if (UploadVec(dev, &dev->bvol0, vol0, "body volumes")) return 1;
+  if (any_work && UploadVec(dev, &dev->bwork, work, "body cell stress work")) return 1;
   if (Upload<double>(dev, &dev->bfe, nullptr, 24 * (size_t)ne, "element forces")) return 1;
   if (UploadVec(dev, &dev->node_body, node_body, "node bodies")) return 1;
 
@@ -235,6 +245,7 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
     db.fb.eps_p = dev->beps + db.elem_off;
     db.fb.hg = dev->bhg + 12 * (size_t)db.elem_off;
     db.fb.vol0 = dev->bvol0 + db.elem_off;
+    db.fb.work = fb.work ? dev->bwork + db.elem_off : nullptr; // the host pointer must not reach the device
     dev->elem_block0[b] = (int)eblk.size();
     eblk.insert(eblk.end(), (fb.ne + BS_FEM - 1) / BS_FEM, b);
     dev->node_block0[b] = (int)nblk.size();
@@ -512,6 +523,22 @@ __global__ void GatherMidspanZ(int n, const int *idx, const double *x, double *z
   if (k < n) z[k] = x[3 * (size_t)idx[k] + 2];
 }
 
+// Section recorder: x[3], rho, sigma_xx, sigma_yy, sigma_zz, sigma_zx, failed
+// of each listed particle, 9 doubles apart (into the scratch pool's bufA,
+// free between steps, 9 n doubles).
+constexpr int SEC_PACK = 9;
+__global__ void GatherSections(int n, const int *idx, const double *x, const double *rho, const double *stress, const double *failed,
+                               double *out)
+{
+  const int k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= n) return;
+  const size_t p = idx[k];
+  double *o = out + SEC_PACK * (size_t)k;
+  o[0] = x[3 * p], o[1] = x[3 * p + 1], o[2] = x[3 * p + 2], o[3] = rho[p];
+  o[4] = stress[6 * p + SXX], o[5] = stress[6 * p + SYY], o[6] = stress[6 * p + SZZ], o[7] = stress[6 * p + SZX];
+  o[8] = failed[p];
+}
+
 template <class T>
 int Down(CudaDev *dev, T *h, const T *d, size_t count)
 {
@@ -525,12 +552,13 @@ int CudaDevDownload(CudaDev *dev, unsigned what)
   const CudaSetup &su = dev->setup;
   const size_t n = dev->np;
   const SphParticles &P = su.P;
-  std::vector<double> z;
+  std::vector<double> z, sec;
   if (what & CUDA_DL_PARTICLES) {
     if (Down(dev, P.x, dev->x, 3 * n) || Down(dev, P.v, dev->v, 3 * n) || Down(dev, P.rho, dev->rho, n) ||
         Down(dev, P.stress, dev->stress, 6 * n) || Down(dev, P.hist, dev->hist, (size_t)CONCRETE_HIST_SIZE * n) ||
         Down(dev, P.damage, dev->damage, n) || Down(dev, P.failed, dev->failed, n) || Down(dev, P.cs, dev->cs, n))
       return 1;
+    if (dev->work && Down(dev, P.work, dev->work, n)) return 1;
   } else if (what & CUDA_DL_X) {
     if (Down(dev, P.x, dev->x, 3 * n)) return 1;
   } else if (what & CUDA_DL_MIDSPAN && dev->nmid) {
@@ -539,26 +567,52 @@ int CudaDevDownload(CudaDev *dev, unsigned what)
     z.resize(dev->nmid);
     if (Down(dev, z.data(), dev->mid_z, z.size())) return 1;
   }
+  if ((what & CUDA_DL_SECTIONS) && !(what & CUDA_DL_PARTICLES) && dev->nsec) {
+    GatherSections<<<(dev->nsec + 127) / 128, 128, 0, dev->stream>>>(dev->nsec, dev->sec_idx, dev->x, dev->rho, dev->stress, dev->failed,
+                                                                     dev->bufA);
+    RC_CUDA_LAUNCHED("GatherSections");
+    sec.resize(SEC_PACK * (size_t)dev->nsec);
+    if (Down(dev, sec.data(), dev->bufA, sec.size())) return 1;
+  }
+  if ((what & CUDA_DL_WORK) && !(what & CUDA_DL_PARTICLES) && dev->work)
+    if (Down(dev, P.work, dev->work, n)) return 1;
   if (what & CUDA_DL_SCRATCH) {
     if (Down(dev, P.acc, dev->acc, 3 * n) || Down(dev, P.fext, dev->fext, 3 * n) || Down(dev, P.vol, dev->vol, n)) return 1;
   }
-  if (what & (CUDA_DL_BODIES | CUDA_DL_BODY_STATE)) {
+  if (what & (CUDA_DL_BODIES | CUDA_DL_BODY_STATE | CUDA_DL_SECTIONS | CUDA_DL_WORK)) {
     for (int b = 0; b < dev->nbody; ++b) {
       const FemBody &h = su.bodies[b].fb;
       const DevBody &d = dev->hbodies[b];
-      if (Down(dev, h.x, d.fb.x, 3 * (size_t)h.nn) || Down(dev, h.v, d.fb.v, 3 * (size_t)h.nn)) return 1;
+      if ((what & (CUDA_DL_BODIES | CUDA_DL_BODY_STATE)) && (Down(dev, h.x, d.fb.x, 3 * (size_t)h.nn) || Down(dev, h.v, d.fb.v, 3 * (size_t)h.nn)))
+        return 1;
       if (what & CUDA_DL_BODY_STATE) {
         if (Down(dev, h.f, d.fb.f, 3 * (size_t)h.nn) || Down(dev, h.stress, d.fb.stress, 6 * (size_t)h.ne) ||
             Down(dev, h.eps_p, d.fb.eps_p, (size_t)h.ne) || Down(dev, h.hg, d.fb.hg, 12 * (size_t)h.ne))
           return 1;
+      } else if (what & CUDA_DL_SECTIONS) {
+        if (Down(dev, h.stress, d.fb.stress, 6 * (size_t)h.ne)) return 1;
       }
+      if ((what & (CUDA_DL_BODY_STATE | CUDA_DL_WORK)) && h.work && d.fb.work && Down(dev, h.work, d.fb.work, (size_t)h.ne)) return 1;
     }
     if ((what & CUDA_DL_BODY_STATE) && dev->bond.on) {
       if (Down(dev, su.bond.hist, dev->bond.hist, (size_t)dev->bond.nb) || Down(dev, su.bond.F, dev->bond.F, 3 * (size_t)dev->bond.nb))
         return 1;
     }
   }
+  if (what & CUDA_DL_WORK_ZERO) {
+    // the recorder took the interval's work (stream order: after the copies above)
+    if (dev->work) RC_CUDA(cudaMemsetAsync(dev->work, 0, n * sizeof(double), dev->stream));
+    if (dev->bwork) RC_CUDA(cudaMemsetAsync(dev->bwork, 0, (size_t)dev->ne_total * sizeof(double), dev->stream));
+  }
   RC_CUDA(cudaStreamSynchronize(dev->stream));
   for (size_t k = 0; k < z.size(); ++k) P.x[3 * (size_t)su.midspan[k] + 2] = z[k];
+  for (int k = 0; k < dev->nsec && !sec.empty(); ++k) {
+    const size_t p = su.section_particles[k];
+    const double *o = &sec[SEC_PACK * (size_t)k];
+    for (int d = 0; d < 3; ++d) P.x[3 * p + d] = o[d];
+    P.rho[p] = o[3];
+    P.stress[6 * p + SXX] = o[4], P.stress[6 * p + SYY] = o[5], P.stress[6 * p + SZZ] = o[6], P.stress[6 * p + SZX] = o[7];
+    P.failed[p] = o[8];
+  }
   return 0;
 }

@@ -308,6 +308,7 @@ __global__ void __launch_bounds__(BS_FEM) FemElemKernel(CudaScalars *S, const in
       }
     double vol;
     const int st = Hex8InternalForce(B.mat, xe, ve, dts, B.stress + 6 * (size_t)e, B.eps_p + e, B.hg + 12 * (size_t)e, fe, &pi, &ph, &vol);
+    if (B.work) B.work[e] += dts * pi; // regional energy recorder (as FemInternalForce)
     double *out = fe_all + 24 * (size_t)(bodies[b].elem_off + e);
     for (int k = 0; k < 24; ++k) out[k] = fe[k];
     if (st) CudaFlag(S, CUDA_PHASE_FEM0 + b, st, e);
@@ -547,6 +548,7 @@ SphParticles CudaDevParticles(const CudaDev *dev)
   P.x = dev->x, P.v = dev->v, P.x0 = dev->x0, P.mass = dev->mass, P.rho = dev->rho;
   P.stress = dev->stress, P.hist = dev->hist, P.damage = dev->damage, P.failed = dev->failed, P.cs = dev->cs;
   P.vol = dev->vol;
+  P.work = dev->work; // regional energy recorder (null while it is off)
   return P;
 }
 

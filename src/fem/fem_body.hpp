@@ -42,4 +42,8 @@ struct FemBody {
   double *hg;       // [12 ne] hourglass generalised forces Q_ia (stiffness form), hg[12 e + 3 a + i] for mode a, direction i, N
   double *vol0;     // [ne] reference volume, m^3
   FemMaterial mat;
+  // Optional per-cell stress-work accumulator of the regional energy recorder
+  // (solver/region_energy.hpp): each force evaluation adds dt times the
+  // cell's stress power, J. Null = off.
+  double *work = nullptr;
 };

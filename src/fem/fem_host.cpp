@@ -27,6 +27,7 @@ int FemInternalForce(FemBody &body, double dt, double *internal_power, double *h
     }
     p_int += pi;
     p_hg += ph;
+    if (body.work) body.work[e] += dt * pi; // regional energy recorder
     for (int I = 0; I < 8; ++I)
       for (int d = 0; d < 3; ++d) body.f[3 * c[I] + d] -= fe[3 * I + d];
   }

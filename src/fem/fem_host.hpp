@@ -15,7 +15,8 @@
 // runs without hourglass control; a J2 body needs body.eps_p.
 //   *internal_power  sum over elements of V (sigma^n + sigma^{n+1})/2 : D, W;
 //   *hourglass_power sum of (Q^n + Q^{n+1})/2 . q_dot, W;
-// dt times each is that energy's increment over the step (either pointer may be null).
+// dt times each is that energy's increment over the step (either pointer may be null);
+// when body.work is not null, each cell's dt * internal power is added to body.work[e].
 // Returns RcStatus flags OR-ed over the elements; *bad_element (may be null)
 // gets the first element that set a flag (inverted: volume <= 0, or NaN), else -1.
 int FemInternalForce(FemBody &body, double dt, double *internal_power, double *hourglass_power, int *bad_element = nullptr);

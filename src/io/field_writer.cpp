@@ -74,11 +74,12 @@ PetscErrorCode FieldSeriesInit(FieldSeries *fs, const char output_dir[])
   fs->dir = std::string(output_dir) + "/fields";
   fs->times.clear();
   fs->counts.clear();
+  fs->has_fragment.clear();
   PetscCall(OutputDirCreate(output_dir, "fields"));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<BodyFieldView> &bodies, double time)
+PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<BodyFieldView> &bodies, double time, const double *fragment)
 {
   PetscViewer viewer;
   PetscMPIInt rank;
@@ -111,6 +112,7 @@ PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<Bod
     PetscCall(DMSwarmRestoreField(m->swarm, SWARM_STRESS, nullptr, nullptr, (void **)&S));
     PetscCall(ViewArray(p.data(), nlocal, 1, "pressure", viewer));
   }
+  if (fragment) PetscCall(ViewArray(fragment, nlocal, 1, "fragment", viewer));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time_s", PETSC_REAL, &time));
   PetscCall(PetscViewerDestroy(&viewer));
@@ -148,6 +150,8 @@ PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<Bod
 
   fs->times.push_back(time);
   fs->counts.push_back(nglobal);
+  fs->has_fragment.resize(fs->times.size() - 1, 0); // frames from before a restart: unknown, not listed
+  fs->has_fragment.push_back(fragment ? 1 : 0);
 
   // ---- XDMF (rank 0), listing every complete frame.
   if (rank == 0) {
@@ -170,7 +174,9 @@ PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<Bod
          << Attribute("density", "Scalar", "Node", DataItem(pf, "/particles/density", n, 1))
          << Attribute("mass", "Scalar", "Node", DataItem(pf, "/particles/mass", n, 1))
          << Attribute("side", "Scalar", "Node", DataItem(pf, "/particles/side", n, 1))
-         << Attribute("id", "Scalar", "Node", DataItem(pf, "/particles/id", n, 1)) << "   </Grid>\n";
+         << Attribute("id", "Scalar", "Node", DataItem(pf, "/particles/id", n, 1));
+      if (fs->has_fragment[f]) px << Attribute("fragment", "Scalar", "Node", DataItem(pf, "/particles/fragment", n, 1));
+      px << "   </Grid>\n";
       bx << "   <Grid Name=\"frame_" << f << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n    <Time Value=\""
          << fs->times[f] << "\"/>\n";
       for (const BodyFieldView &bv : bodies) {

@@ -44,6 +44,54 @@ PetscErrorCode CkptArray(PetscViewer viewer, bool write, const char name[], std:
   PetscFunctionReturn(0);
 }
 
+// The section rows, the regional energies and the fragment finder's clock
+// (rank 0's, replicated). The particle and cage work accumulators travel
+// with the particle and body arrays.
+PetscErrorCode CkptRecorders(Solver *s, PetscViewer viewer, bool write)
+{
+  PetscFunctionBeginUser;
+  if (!write) {
+    PetscBool has;
+    PetscCall(PetscViewerHDF5HasGroup(viewer, "/recorders", &has));
+    PetscCheck(has, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart: the checkpoint has no recorder state (written by an older rcimpact): run the case from the start");
+  }
+  std::vector<double> sec, reg, frag;
+  if (write) {
+    SectionRecorderPack(s->sections, &sec);
+    const RegionRecorder &r = s->regions;
+    reg = {r.E[0], r.E[1], r.next, r.last_t};
+    const FragmentRecorder &f = s->fragments;
+    frag = {(double)f.next_index, (double)f.ran_t.size()};
+    frag.insert(frag.end(), f.ran_t.begin(), f.ran_t.end());
+    frag.insert(frag.end(), f.ran_n.begin(), f.ran_n.end());
+  }
+  std::vector<double> header = {1.0, (double)sec.size(), (double)reg.size(), (double)frag.size()};
+  PetscCall(PetscViewerHDF5PushGroup(viewer, "/recorders"));
+  PetscCall(CkptArray(viewer, write, "header", header, true));
+  if (!write) {
+    PetscCheck(header[0] == 1.0, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: recorder state of another layout");
+    sec.resize((size_t)header[1]), reg.resize((size_t)header[2]), frag.resize((size_t)header[3]);
+  }
+  PetscCall(CkptArray(viewer, write, "sections", sec, true));
+  PetscCall(CkptArray(viewer, write, "regions", reg, true));
+  PetscCall(CkptArray(viewer, write, "fragments", frag, true));
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  if (!write) {
+    PetscCall(SectionRecorderUnpack(&s->sections, sec));
+    PetscCheck(reg.size() == 4 && frag.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: recorder state not readable");
+    RegionRecorder &r = s->regions;
+    r.E[0] = reg[0], r.E[1] = reg[1], r.next = reg[2], r.last_t = reg[3];
+    FragmentRecorder &f = s->fragments;
+    const size_t nr = (size_t)frag[1];
+    PetscCheck(frag.size() == 2 + 2 * nr, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: fragment recorder state not readable");
+    f.next_index = (size_t)frag[0];
+    f.ran_t.assign(frag.begin() + 2, frag.begin() + 2 + nr);
+    f.ran_n.assign(frag.begin() + 2 + nr, frag.end());
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
 {
   PetscFunctionBeginUser;
@@ -143,6 +191,7 @@ PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
     std::vector<double> *barr[] = {&b.x, &b.v, &b.stress, &b.eps_p, &b.hg};
     const char *bname[] = {"x", "v", "stress", "eps_p", "hg"};
     for (int k = 0; k < 5; ++k) PetscCall(CkptArray(viewer, write, bname[k], *barr[k], true));
+    if (!b.work.empty()) PetscCall(CkptArray(viewer, write, "work", b.work, true)); // the cage while the regional energy recorder runs
     PetscCall(PetscViewerHDF5PopGroup(viewer));
   }
   if (s->has_bond) {
@@ -163,6 +212,7 @@ PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
         h.s = v[0], h.s_max_pos = v[1], h.s_max_neg = v[2], h.tau = v[3], h.work = v[4];
       }
   }
+  PetscCall(CkptRecorders(s, viewer, write));
   PetscFunctionReturn(0);
 }
 } // namespace
@@ -174,6 +224,9 @@ PetscErrorCode SolverCheckpointWrite(Solver *s)
   PetscCall(PetscLogEventBegin(s->ev_output, 0, 0, 0, 0));
   const std::string path = std::string(s->model->opt.output_dir) + "/checkpoint.h5";
   PetscCall(HistoryFlush(&s->history));
+  PetscCall(HistoryFlush(&s->regions.out));
+  PetscCall(HistoryFlush(&s->fragments.out));
+  if (s->sections.on) PetscCall(SectionRecorderWrite(s, false)); // the rows so far, as sections.h5.part
   PetscCall(PetscViewerHDF5Open(PETSC_COMM_WORLD, (path + ".tmp").c_str(), FILE_MODE_WRITE, &viewer));
   PetscCall(CkptAll(s, viewer, true));
   PetscCall(PetscViewerDestroy(&viewer));

@@ -124,7 +124,10 @@ PetscErrorCode SolverWriteFields(Solver *s)
   PetscCall(SolverSyncToModel(s));
   std::vector<BodyFieldView> views;
   for (const BodyState &b : s->bodies) views.push_back({b.body, b.x.data(), b.v.data(), b.stress.data(), b.eps_p.data()});
-  PetscCall(FieldsWriteFrame(&s->fields, s->model, views, s->t));
+  // the fragment finder's labels when it ran at this time (always for the last frame)
+  const FragmentRecorder &fr = s->fragments;
+  const bool frag = fr.label_t == s->t && fr.label.size() == (size_t)s->np;
+  PetscCall(FieldsWriteFrame(&s->fields, s->model, views, s->t, frag ? fr.label.data() : nullptr));
   PetscCall(PetscLogEventEnd(s->ev_output, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -39,6 +39,7 @@ PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &me
   w.String("backend", s->set.backend == SOLVER_BACKEND_CUDA ? "cuda" : "host");
   PetscCall(CudaBackendDescribeJson(s, w)); // CUDA backend: device, memory, rebuilds (nothing on the host backend)
   w.Integer("mpi_ranks", s->mpi.size);
+  SolverRecordersDescribeJson(s, w); // "sections", "regions", "fragments"
   w.String("petsc_version", PETSC_VERSION_MAJOR == 3 ? "3." + std::to_string(PETSC_VERSION_MINOR) + "." + std::to_string(PETSC_VERSION_SUBMINOR)
                                                        : "unknown");
   w.BeginObject("model");
@@ -94,6 +95,7 @@ PetscErrorCode SolverRun(Solver *s)
   if (s->set.restart[0]) {
     PetscCall(SolverCheckpointRead(s, s->set.restart));
     PetscCall(HistoryOpen(&s->history, std::string(c->output_dir) + "/history.csv", SolverHistoryColumns(), s->t));
+    PetscCall(SolverRecordersOpen(s, s->t));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "rcimpact: restarted from %s at step %lld, t = %g s\n", s->set.restart, s->step, s->t));
   } else {
     s->e = Energies();
@@ -102,7 +104,9 @@ PetscErrorCode SolverRun(Solver *s)
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ke[0], 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
     s->e.kinetic0 = ke[0] + ke[1] + ke[2];
     PetscCall(HistoryOpen(&s->history, std::string(c->output_dir) + "/history.csv", SolverHistoryColumns(), -1));
+    PetscCall(SolverRecordersOpen(s, -1));
     PetscCall(SolverRecordHistory(s));
+    PetscCall(SolverRecordersStep(s)); // first rows at t = 0
     PetscCall(SolverWriteFields(s));
     s->next_history = c->history_interval;
     s->next_field = c->field_interval > 0 ? c->field_interval : 2 * c->final_time;
@@ -122,10 +126,10 @@ PetscErrorCode SolverRun(Solver *s)
   if (s->set.backend == SOLVER_BACKEND_CUDA) PetscCall(CudaBackendSetup(s));
   while (s->t < t_end && (s->set.max_steps == 0 || s->step < s->set.max_steps)) {
     ierr_run = s->cuda ? CudaBackendStep(s) : SolverStep(s);
+    const bool last = !(s->t < t_end && (s->set.max_steps == 0 || s->step < s->set.max_steps));
     if (!ierr_run && s->cuda) {
       // CUDA backend: bring back what the checks below read (this also reports a failed device step)
-      const bool last = !(s->t < t_end && (s->set.max_steps == 0 || s->step < s->set.max_steps));
-      unsigned need = 0;
+      unsigned need = SolverRecordersCudaNeed(s, last);
       if (s->step % s->set.dt_check_interval == 0) need |= CUDA_NEED_STABLE_DT;
       if (s->t >= s->next_history * (1 - 1e-9) || last) need |= CUDA_NEED_HISTORY;
       if (s->t >= s->next_field * (1 - 1e-9) || s->t >= s->next_checkpoint * (1 - 1e-9) || last) need |= CUDA_NEED_FIELDS;
@@ -167,7 +171,9 @@ PetscErrorCode SolverRun(Solver *s)
         break;
       }
     }
-    if (s->t >= s->next_field * (1 - 1e-9)) {
+    PetscCall(SolverRecordersStep(s)); // sections, regional energy, fragments at -fragment_times
+    // the last frame is written after the loop, with the fragment finder's labels
+    if (!last && s->t >= s->next_field * (1 - 1e-9)) {
       PetscCall(SolverWriteFields(s));
       s->next_field += c->field_interval;
     }
@@ -185,13 +191,16 @@ PetscErrorCode SolverRun(Solver *s)
     if (s->cuda) PetscCall(CudaBackendDownload(s, CUDA_NEED_INSPECT)); // CUDA backend: the state where it stopped
     PetscCall(SolverWriteFields(s));
     PetscCall(HistoryClose(&s->history, false));
+    PetscCall(SolverRecordersClose(s, false)); // sections.h5.part, regions.csv.part, fragments.csv.part
     PetscCall(WriteRunJson(s, "failed", failure));
     SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_NOT_CONVERGED, "%s (last fields written to %s/fields for inspection)", failure.c_str(),
             c->output_dir);
   }
   if (s->last_history_t < s->t) PetscCall(SolverRecordHistory(s));
+  PetscCall(SolverRecordersFinish(s)); // last section and region rows, fragments at the end
   if (s->fields.times.empty() || s->fields.times.back() < s->t) PetscCall(SolverWriteFields(s));
   PetscCall(HistoryClose(&s->history, true));
+  PetscCall(SolverRecordersClose(s, true));
   PetscCall(WriteRunJson(s, s->t >= t_end ? "completed" : "stopped at -max_steps", ""));
   {
     const double wall = Wall() - s->wall_start;

@@ -21,7 +21,10 @@
 #include "io/field_writer.hpp"
 #include "io/history_writer.hpp"
 #include "model/model.hpp"
+#include "solver/fragments.hpp"
 #include "solver/halo.hpp"
+#include "solver/region_energy.hpp"
+#include "solver/section_recorder.hpp"
 #include "sph/neighbor_list.hpp"
 #include "sph/sph_particles.hpp"
 
@@ -51,6 +54,7 @@ struct BodyState {
   Body *body = nullptr;
   std::vector<double> x, v, f, stress, eps_p, hg, vol0, mass;
   std::vector<int> fixed;
+  std::vector<double> work; // [ne] cage only, while the regional energy recorder runs: stress work of the interval, J
   std::vector<int> quads; // boundary faces, 4 nodes each, outward
   FemBody fb{};
   // Sums of the interface forces on this body at the last step (N).
@@ -79,6 +83,7 @@ struct Solver {
   int np = 0;
   std::vector<double> x, v, x0, mass, rho, stress, hist, damage, failed, L, drho, acc, fext, cs, ainv, vol, srho2, scorr, as_r;
   std::vector<double> side, id, vol0;
+  std::vector<double> work; // stress work of the current regional-energy interval, J (region_energy.hpp)
   SphParticles P{};
   NeighborList nl;
   double particle_size = 0; // m, for the concrete model's regularisation
@@ -104,6 +109,9 @@ struct Solver {
   double reaction[2] = {0, 0};       // N, upward on the beam from left/right supports + hold-downs
   HistoryWriter history;
   FieldSeries fields;
+  SectionRecorder sections;   // DIR/sections.h5 (section_recorder.hpp)
+  RegionRecorder regions;     // DIR/regions.csv (region_energy.hpp)
+  FragmentRecorder fragments; // DIR/fragments.csv (fragments.hpp)
   double last_history_t = -1; // time of the last history row (rows are strictly increasing in time)
   double next_history = 0, next_field = 0, next_monitor = 0, next_checkpoint = 0;
   double wall_start = 0;
@@ -116,6 +124,12 @@ struct Solver {
 
   // CUDA backend state (backend/cuda_backend.cpp) while -backend cuda runs; null otherwise.
   void *cuda = nullptr;
+
+  // Test hook (host backend): called every step right after the interface
+  // forces are zeroed, it may add forces to fext (N). Their work is not in
+  // the energy balance. Null in every run of the program.
+  PetscErrorCode (*external_load)(Solver *s, void *ctx) = nullptr;
+  void *external_load_ctx = nullptr;
 };
 
 PetscErrorCode SolverSettingsFromOptions(SolverSettings *s);
@@ -133,6 +147,20 @@ PetscErrorCode SolverStableDt(Solver *s, double *dt, std::string *limiter);
 PetscErrorCode SolverRecordHistory(Solver *s);
 PetscErrorCode SolverSyncToModel(Solver *s);
 PetscErrorCode SolverWriteFields(Solver *s);
+// Section, regional-energy and fragment recorders: options and set-up
+// (SolverCreate), their rows while the run goes, the end of the run.
+PetscErrorCode SolverRecordersSetup(Solver *s);
+// Opens the CSV writers (resume_time >= 0 at a restart, as HistoryOpen).
+PetscErrorCode SolverRecordersOpen(Solver *s, double resume_time);
+// Rows due at the current time (in the step loop, after the history row).
+PetscErrorCode SolverRecordersStep(Solver *s);
+// The last rows at the end of the run and the fragment finder; then, with
+// success, the files renamed into place (sections.h5 written).
+PetscErrorCode SolverRecordersFinish(Solver *s);
+PetscErrorCode SolverRecordersClose(Solver *s, bool success);
+// What the recorders need from the CUDA backend now (CUDA_NEED_* bits).
+unsigned SolverRecordersCudaNeed(const Solver *s, bool last);
+void SolverRecordersDescribeJson(const Solver *s, JsonWriter &w);
 PetscErrorCode SolverCheckpointWrite(Solver *s);
 PetscErrorCode SolverCheckpointRead(Solver *s, const char file[]);
 double SolverKineticEnergy(const Solver *s, double parts[3]);

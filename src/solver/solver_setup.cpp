@@ -124,6 +124,8 @@ void SolverPointParticles(Solver *s)
   P.L = s->L.data(), P.drho = s->drho.data(), P.acc = s->acc.data(), P.fext = s->fext.data(), P.cs = s->cs.data();
   P.ainv = s->ainv.data(), P.vol = s->vol.data(), P.srho2 = s->srho2.data(), P.scorr = s->scorr.data(), P.as_r = s->as_r.data();
   P.pow_int = nullptr, P.pow_av = nullptr;
+  // regional energy recorder: the stress work of each particle (null while it is off)
+  P.work = s->regions.on && s->work.size() >= (size_t)s->np ? s->work.data() : nullptr;
 }
 
 static void PointBody(BodyState &b)
@@ -225,6 +227,7 @@ PetscErrorCode SolverCreate(Model *m, Solver *s)
     for (const Hex8Face &f : faces) b.quads.insert(b.quads.end(), f.node, f.node + 4);
     PointBody(b);
   }
+  PetscCall(SolverRecordersSetup(s)); // sections, regional energy, fragments
   PetscFunctionReturn(0);
 }
 
@@ -283,6 +286,14 @@ PetscErrorCode SolverOptionsView(const CaseOptions *c)
   PetscCall(BondLawSetFromOptions(PETSC_COMM_WORLD, nullptr, c->concrete.fc, c->tension_bar_diameter, &law));
   PetscCall(BondParamsDefault(1e-7, sph.kernel, sph.h, &bpar));
   PetscCall(BondParamsSetFromOptions(PETSC_COMM_WORLD, nullptr, &bpar));
+  {
+    SectionSettings ss;
+    FragmentSettings fs;
+    double ri;
+    PetscCall(SectionSettingsFromOptions(c, &ss));
+    PetscCall(RegionIntervalFromOptions(c, &ri));
+    PetscCall(FragmentSettingsFromOptions(c, sph.fail_damage, &fs));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -291,5 +302,7 @@ PetscErrorCode SolverDestroy(Solver *s)
   PetscFunctionBeginUser;
   PetscCall(CudaBackendDestroy(s)); // CUDA backend: device state (no-op otherwise)
   PetscCall(HistoryClose(&s->history, false));
+  PetscCall(HistoryClose(&s->regions.out, false));
+  PetscCall(HistoryClose(&s->fragments.out, false));
   PetscFunctionReturn(0);
 }

@@ -79,6 +79,7 @@ PetscErrorCode SolverStep(Solver *s)
 
   // ---- interface and external forces (before the SPH forces: their power uses fext)
   std::fill(s->fext.begin(), s->fext.end(), 0.0);
+  if (s->external_load) PetscCall(s->external_load(s, s->external_load_ctx)); // tests only
   for (BodyState &b : s->bodies) {
     for (int i = 0; i < b.fb.nn; ++i) {
       b.f[3 * i] = b.f[3 * i + 1] = 0.0;

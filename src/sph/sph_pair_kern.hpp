@@ -181,7 +181,8 @@ RC_HDI int SphRatesKernel(const SphKernelConsts &kc, const SphParticles &p, cons
 // concrete model, failure flag (irreversible) and sound speed. *power gets the
 // stress power V_i sigma_eff:D_i (trapezoidal in time: mean of the effective
 // stress before and after the update), W, with the effective stress the
-// momentum pass uses, so that it is the work the SPH forces see.
+// momentum pass uses, so that it is the work the SPH forces see; when
+// p.work is not null, dt * *power is added to p.work[i].
 RC_HDI int SphStressKernel(const SphSettings &s, const ConcreteParams &cp, double dt, double size, const SphParticles &p, int i,
                            double *power)
 {
@@ -205,6 +206,7 @@ RC_HDI int SphStressKernel(const SphSettings &s, const ConcreteParams &cp, doubl
   }
   p.cs[i] = ConcreteWaveSpeed(cp);
   *power = p.mass[i] / p.rho[i] * Sym6Ddot(s_old, D);
+  if (p.work) p.work[i] += dt * *power; // regional energy recorder (the same work as the internal energy's)
   return status;
 }
 

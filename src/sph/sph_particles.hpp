@@ -42,6 +42,12 @@ struct SphParticles {
   // Optional per-particle power outputs (null = not stored; the sums are always returned).
   double *pow_int; // [n] stress power V sigma:D of the stress update, W
   double *pow_av;  // [n] artificial-viscosity dissipation power (half of each pair's), W
+
+  // Optional stress-work accumulator of the regional energy recorder
+  // (solver/region_energy.hpp): the stress update adds dt times its stress
+  // power, J; the recorder takes and zeroes it at each of its intervals.
+  // Null = off (one double per particle when on).
+  double *work = nullptr;
 };
 
 // Numerical settings of the SPH discretisation (options -sph_*).

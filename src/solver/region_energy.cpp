@@ -1,0 +1,107 @@
+// Regional energy recorder (see region_energy.hpp).
+#include "solver/region_energy.hpp"
+
+#include <cmath>
+
+#include "io/json_writer.hpp"
+#include "solver/recorder_kern.hpp"
+#include "solver/solver.hpp"
+
+PetscErrorCode RegionIntervalFromOptions(const CaseOptions *c, double *interval)
+{
+  PetscFunctionBeginUser;
+  *interval = c->history_interval;
+  PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Regional energy recorder (DIR/regions.csv)", "rcimpact");
+  PetscCall(PetscOptionsReal("-region_interval", "Time between rows of regions.csv (s); 0: no regional energy recorder", "", *interval,
+                             interval, nullptr));
+  PetscOptionsEnd();
+  PetscCheck(*interval >= 0 && std::isfinite(*interval), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
+             "-region_interval %g: expected >= 0 s (0: off)", *interval);
+  PetscFunctionReturn(0);
+}
+
+void RegionTakeWork(int n, double *w, const double *x0, double dx, double x_i, double dE[2])
+{
+  for (int q = 0; q < n; ++q) {
+    const double W = RegionTakePositiveWork(&w[q]);
+    const double x = x0[3 * (size_t)q], f = RegionLeftFraction(x - 0.5 * dx, x + 0.5 * dx, x_i);
+    dE[0] += f * W, dE[1] += (1.0 - f) * W;
+  }
+}
+
+void RegionTakeWorkCells(int n, double *w, const double *left, double dE[2])
+{
+  for (int q = 0; q < n; ++q) {
+    const double W = RegionTakePositiveWork(&w[q]);
+    dE[0] += left[q] * W, dE[1] += (1.0 - left[q]) * W;
+  }
+}
+
+std::vector<std::string> RegionColumns() { return {"time_s", "E_left_J", "E_right_J", "E_n_J", "E_f_J", "Ebar_n_J_per_m", "Ebar_f_J_per_m"}; }
+
+PetscErrorCode RegionRecorderSetup(Solver *s)
+{
+  const CaseOptions *c = &s->model->opt;
+  RegionRecorder &r = s->regions;
+  PetscFunctionBeginUser;
+  PetscCall(RegionIntervalFromOptions(c, &r.interval));
+  r.on = r.interval > 0;
+  r.x_i = c->x_impact, r.x_L = c->x_left_support, r.x_R = c->x_right_support;
+  const double aL = r.x_i - r.x_L, aR = r.x_R - r.x_i;
+  // equal spans (e = 0, to round-off of the inputs): the right side
+  r.near = aL < aR - 1e-9 * (aL + aR) ? 0 : 1;
+  r.a_n = r.near ? aR : aL;
+  r.a_f = r.near ? aL : aR;
+  r.particle_dx = s->model->lattice.spacing[0];
+  r.cell_left.clear();
+  if (s->model->cage >= 0) {
+    const Body *B = s->bodies[s->model->cage].body;
+    for (int e = 0; e < B->mesh.ne(); ++e) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (int I = 0; I < 8; ++I) {
+        const double x = B->mesh.X[3 * (size_t)B->mesh.conn[8 * e + I]];
+        lo = std::fmin(lo, x), hi = std::fmax(hi, x);
+      }
+      r.cell_left.push_back(RegionLeftFraction(lo, hi, r.x_i));
+    }
+  }
+  r.E[0] = r.E[1] = 0.0;
+  r.next = 0, r.last_t = -1;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode RegionRecorderRecord(Solver *s)
+{
+  RegionRecorder &r = s->regions;
+  PetscFunctionBeginUser;
+  double dE[2] = {0.0, 0.0};
+  RegionTakeWork(s->np, s->work.data(), s->x0.data(), r.particle_dx, r.x_i, dE);
+  if (s->model->cage >= 0) {
+    BodyState &b = s->bodies[s->model->cage];
+    double dc[2] = {0.0, 0.0};
+    RegionTakeWorkCells((int)b.work.size(), b.work.data(), r.cell_left.data(), dc);
+    for (int k = 0; k < 2; ++k) dE[k] += s->mpi.body_share * dc[k]; // MPI: the replicated cage counted once
+  }
+  if (s->mpi.size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dE, 2, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  r.E[0] += dE[0], r.E[1] += dE[1];
+  const double En = r.E[r.near], Ef = r.E[1 - r.near];
+  PetscCall(HistoryWriteRow(&r.out, {s->t, r.E[0], r.E[1], En, Ef, En / r.a_n, Ef / r.a_f}));
+  r.last_t = s->t;
+  PetscFunctionReturn(0);
+}
+
+void RegionRecorderDescribeJson(const Solver *s, JsonWriter &w)
+{
+  const RegionRecorder &r = s->regions;
+  w.BeginObject("regions");
+  w.Bool("on", r.on);
+  w.Number("x_i", r.x_i).Number("x_L", r.x_L).Number("x_R", r.x_R).Number("a_n", r.a_n).Number("a_f", r.a_f);
+  w.String("near_side", r.near ? "right" : "left");
+  w.String("units", "m");
+  if (r.on) {
+    w.String("file", "regions.csv");
+    w.Number("interval_s", r.interval);
+    w.Number("E_left_J", r.E[0]).Number("E_right_J", r.E[1]);
+  }
+  w.EndObject();
+}
