@@ -315,7 +315,8 @@ PetscErrorCode CudaBackendSetup(Solver *s)
     bd.nbr_start = bi.nbr_start.data(), bd.nbr = bi.nbr.data(), bd.w = bi.w.data(), bd.hist = bi.hist.data(), bd.F = bi.F.data();
   }
   su.midspan = s->midspan_particles;
-  if (s->sections.on) su.section_particles = s->sections.particles; // one rank: the owned set never changes
+  // section recorder, stress form (one rank: the owned set never changes)
+  if (s->sections.on && s->sections.set.method == SECTION_METHOD_STRESS) su.section_particles = s->sections.particles;
   CudaScalars &in = su.init;
   std::memset(&in, 0, sizeof(in));
   in.t = s->t, in.dt = s->dt, in.dt_prev = s->dt_prev, in.step = s->step;
@@ -381,7 +382,10 @@ PetscErrorCode CudaBackendDownload(Solver *s, unsigned need)
   if (need & CUDA_NEED_HISTORY) what |= CUDA_DL_BODIES | CUDA_DL_MIDSPAN;
   if (need & CUDA_NEED_FIELDS) what |= CUDA_DL_PARTICLES | CUDA_DL_BODIES | CUDA_DL_BODY_STATE;
   if (need & CUDA_NEED_SCRATCH) what |= CUDA_DL_SCRATCH;
-  if (need & CUDA_NEED_SECTIONS) what |= CUDA_DL_SECTIONS | CUDA_DL_BODIES;
+  if (need & CUDA_NEED_SECTIONS) {
+    what |= CUDA_DL_SECTIONS | CUDA_DL_BODIES; // cage node positions and cell stresses (and the stress form's particles)
+    if (s->sections.set.method == SECTION_METHOD_FORCE) what |= CUDA_DL_X | CUDA_DL_ACC; // every particle's x and SPH force
+  }
   if (need & CUDA_NEED_REGIONS) what |= CUDA_DL_WORK | CUDA_DL_WORK_ZERO;
   if (what) RC_DEVCALL(cb, CudaDevDownload(cb->dev, what));
   if (need & CUDA_NEED_STABLE_DT) {

@@ -36,8 +36,9 @@ class JsonWriter;
 // CUDA_NEED_SCRATCH: also acc, fext, vol of the last step (parity debugging).
 // CUDA_NEED_INSPECT: everything, as it is, without checking the device status
 // (after a failure, for the last fields); never fails.
-// CUDA_NEED_SECTIONS: x, rho, stress, failed of the section recorder's
-// candidate particles and the bodies' node positions and cell stresses.
+// CUDA_NEED_SECTIONS: what the section recorder reads: the bodies' node
+// positions and cell stresses, and the particles' x and SPH accelerations
+// (force form) or x, rho, stress, failed of its candidates (stress form).
 // CUDA_NEED_REGIONS: the stress-work accumulators of the particles and the
 // cage cells, which are then zeroed on the device (the regional energy
 // recorder takes them).

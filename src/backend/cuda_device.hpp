@@ -108,8 +108,8 @@ struct CudaSetup {
   std::vector<CudaSetupContact> contacts;
   CudaSetupBond bond;
   std::vector<int> midspan; // particles whose x is brought back for the history
-  // Section recorder: particles whose x, rho, stress, failed a CUDA_DL_SECTIONS
-  // download brings back (gathered on the device, no full download).
+  // Section recorder, stress form: particles whose x, rho, stress, failed a
+  // CUDA_DL_SECTIONS download brings back (gathered on the device, no full download).
   std::vector<int> section_particles;
   // Regional energy recorder: P.work (host) and the bodies' fb.work, where not
   // null, have device accumulators that the stress kernels add to.
@@ -143,7 +143,8 @@ enum : unsigned {
   CUDA_DL_SECTIONS = 1u << 6,  // section recorder: its particles' x, rho, stress, failed; every body's cell stress
   CUDA_DL_WORK = 1u << 7,      // stress-work accumulators (particles, body cells); CUDA_DL_PARTICLES and _BODY_STATE include them
   CUDA_DL_ALL = 0xffu,
-  CUDA_DL_WORK_ZERO = 1u << 8  // after the copies, zero the work accumulators on the device (not in CUDA_DL_ALL)
+  CUDA_DL_WORK_ZERO = 1u << 8, // after the copies, zero the work accumulators on the device (not in CUDA_DL_ALL)
+  CUDA_DL_ACC = 1u << 9        // SPH accelerations of the last step (section recorder, force form)
 };
 
 // A non-negative double from its bit pattern (the maxima of CudaScalars).

@@ -578,6 +578,8 @@ int CudaDevDownload(CudaDev *dev, unsigned what)
     if (Down(dev, P.work, dev->work, n)) return 1;
   if (what & CUDA_DL_SCRATCH) {
     if (Down(dev, P.acc, dev->acc, 3 * n) || Down(dev, P.fext, dev->fext, 3 * n) || Down(dev, P.vol, dev->vol, n)) return 1;
+  } else if (what & CUDA_DL_ACC) {
+    if (Down(dev, P.acc, dev->acc, 3 * n)) return 1; // survives the step: the pool is reused only by the next step or rebuild
   }
   if (what & (CUDA_DL_BODIES | CUDA_DL_BODY_STATE | CUDA_DL_SECTIONS | CUDA_DL_WORK)) {
     for (int b = 0; b < dev->nbody; ++b) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 
 #include "io/json_writer.hpp"
@@ -13,20 +14,24 @@ PetscErrorCode FragmentSettingsFromOptions(const CaseOptions *c, double fail_dam
   PetscFunctionBeginUser;
   s->damage = fail_damage;
   s->velocity_tol = 0.5; // m/s, see fragments.hpp
-  PetscReal times[256];
-  PetscInt nt = 256;
-  PetscBool set_t = PETSC_FALSE;
+  char list[4096] = "";
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Fragment finder (DIR/fragments.csv)", "rcimpact");
-  PetscCall(PetscOptionsRealArray("-fragment_times", "Times at which to look for fragments besides the end of the run (s), t1,t2,...", "",
-                                  times, &nt, &set_t));
+  PetscCall(PetscOptionsString("-fragment_times", "Times at which to look for fragments besides the end of the run (s), t1,t2,...", "",
+                               list, list, sizeof(list), nullptr));
   PetscCall(PetscOptionsReal("-fragment_damage", "Damage at which a particle no longer connects its neighbours (default -sph_fail_damage)",
                              "", s->damage, &s->damage, nullptr));
   PetscCall(PetscOptionsReal("-fragment_velocity_tol", "Speed relative to the main body above which a detached piece is a fragment (m/s)", "",
                              s->velocity_tol, &s->velocity_tol, nullptr));
   PetscOptionsEnd();
-  s->times.assign(times, times + (set_t ? nt : 0));
-  for (double t : s->times)
-    PetscCheck(t >= 0 && std::isfinite(t), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-fragment_times: %g is not a time >= 0 s", t);
+  s->times.clear();
+  for (const char *p = list; *p;) {
+    char *end;
+    const double t = std::strtod(p, &end);
+    PetscCheck(end != p && (*end == ',' || *end == '\0') && t >= 0 && std::isfinite(t), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
+               "-fragment_times %s: expected times >= 0 s separated by commas", list);
+    s->times.push_back(t);
+    p = *end ? end + 1 : end;
+  }
   std::sort(s->times.begin(), s->times.end());
   PetscCheck(s->damage > 0 && s->damage <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-fragment_damage %g: expected 0 < d <= 1",
              s->damage);

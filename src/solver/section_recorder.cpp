@@ -18,13 +18,18 @@ PetscErrorCode SectionSettingsFromOptions(const CaseOptions *c, SectionSettings 
   s->spacing = 0.05;                   // SPEC.md section 4: sections every 50 mm
   s->interval = c->history_interval;   // one row per history row
   s->width = 2.0 * c->sph_spacing;     // two particle layers
+  static const char *const methods[] = {"force", "stress", "SectionMethod", "SECTION_METHOD_", nullptr};
+  PetscInt method = SECTION_METHOD_FORCE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Section recorder (DIR/sections.h5)", "rcimpact");
   PetscCall(PetscOptionsReal("-section_spacing", "Distance between recorded sections, from midspan (m)", "", s->spacing, &s->spacing, nullptr));
   PetscCall(PetscOptionsReal("-section_interval", "Time between rows of sections.h5 (s); 0: no section recorder", "", s->interval,
                              &s->interval, nullptr));
   PetscCall(PetscOptionsReal("-section_width", "Width of the slab whose stresses give a section's V_z and M_y (m)", "", s->width,
                              &s->width, nullptr));
+  PetscCall(PetscOptionsEList("-section_method", "Concrete part of V_z, M_y: force (phi-weighted SPH forces) or stress (particle stresses)",
+                              "", methods, 2, methods[method], &method, nullptr));
   PetscOptionsEnd();
+  s->method = (int)method;
   PetscCheck(s->spacing > 0 && std::isfinite(s->spacing), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-section_spacing %g: expected > 0 m",
              s->spacing);
   PetscCheck(s->spacing >= 1e-3 * c->beam_length, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
@@ -56,21 +61,42 @@ bool NearSection(const std::vector<double> &xs, double xc, double a, double w, d
   return it != xs.end() && *it < xc + reach;
 }
 
-// Per section: sum f V sigma_xz, sum f V z sigma_xx, sum f V sigma_xx, sum f V, sum f V (z - z0).
-enum { S_XZ = 0, S_ZXX, S_XX, S_V, S_DZ, S_COUNT };
+// Per section, stress form: sum f V sigma_xz, sum f V z sigma_xx, sum f V sigma_xx;
+// for z_c: sum f V0, sum f V0 (z - z0); force form: sum phi f_z, sum phi f_x,
+// sum phi z f_x, sum phi x f_z.
+enum { S_XZ = 0, S_ZXX, S_XX, S_V0, S_DZ, S_FZ, S_FX, S_ZFX, S_XFZ, S_COUNT };
 
-void AddItem(const std::vector<double> &xs, double w, double lo, double hi, double z, double dz, double V, double sxx, double sxz, double *S)
+// Stress-form item (stress: with_stress) and its share of the slab for z_c.
+void AddItem(const std::vector<double> &xs, double w, double lo, double hi, double z, double dz, double V, double V0, bool with_stress,
+             double sxx, double sxz, double *S)
 {
   auto it = std::lower_bound(xs.begin(), xs.end(), lo - 0.5 * w);
   for (; it != xs.end() && *it <= hi + 0.5 * w; ++it) {
-    const double fV = SectionSlabFraction(lo, hi, *it, w) * V;
-    if (fV == 0.0) continue;
+    const double f = SectionSlabFraction(lo, hi, *it, w);
+    if (f == 0.0) continue;
     double *Sk = S + S_COUNT * (it - xs.begin());
+    Sk[S_V0] += f * V0;
+    Sk[S_DZ] += f * V0 * dz;
+    if (!with_stress) continue;
+    const double fV = f * V;
     Sk[S_XZ] += fV * sxz;
     Sk[S_ZXX] += fV * z * sxx;
     Sk[S_XX] += fV * sxx;
-    Sk[S_V] += fV;
-    Sk[S_DZ] += fV * dz;
+  }
+}
+
+// Force-form particle at x: the sections it lies right of (phi = 1) get its
+// force through the bin after them (suffix sums later), the sections whose
+// ramp holds it get phi times it.
+void AddForce(const std::vector<double> &xs, double w, const double x[3], double fx, double fz, double *S, double *bins)
+{
+  const size_t full = std::upper_bound(xs.begin(), xs.end(), x[0] - 0.5 * w) - xs.begin(); // sections with x_s + w/2 <= x
+  double *b = bins + 4 * full;
+  b[0] += fz, b[1] += fx, b[2] += x[2] * fx, b[3] += x[0] * fz;
+  for (size_t k = full; k < xs.size() && xs[k] - 0.5 * w < x[0]; ++k) {
+    const double phi = (x[0] - (xs[k] - 0.5 * w)) / w; // in (0, 1)
+    double *Sk = S + S_COUNT * k;
+    Sk[S_FZ] += phi * fz, Sk[S_FX] += phi * fx, Sk[S_ZFX] += phi * x[2] * fx, Sk[S_XFZ] += phi * x[0] * fz;
   }
 }
 
@@ -180,12 +206,25 @@ PetscErrorCode SectionRecorderRecord(Solver *s)
   PetscFunctionBeginUser;
   const int ns = (int)r.xs.size();
   const double w = r.set.width, hdx = 0.5 * r.particle_dx;
+  const bool stress = r.set.method == SECTION_METHOD_STRESS;
   std::vector<double> S((size_t)S_COUNT * ns, 0.0);
   for (int p : r.particles) {
     const double *x = P.x + 3 * (size_t)p;
-    double se[6];
-    SphEffectiveStress(P.stress + 6 * (size_t)p, P.failed[p], se);
-    AddItem(r.xs, w, x[0] - hdx, x[0] + hdx, x[2], x[2] - P.x0[3 * (size_t)p + 2], P.mass[p] / P.rho[p], se[SXX], se[SZX], S.data());
+    double se[6] = {0, 0, 0, 0, 0, 0};
+    if (stress) SphEffectiveStress(P.stress + 6 * (size_t)p, P.failed[p], se);
+    AddItem(r.xs, w, x[0] - hdx, x[0] + hdx, x[2], x[2] - P.x0[3 * (size_t)p + 2], stress ? P.mass[p] / P.rho[p] : 0.0, s->vol0[p], stress,
+            se[SXX], se[SZX], S.data());
+  }
+  if (!stress) {
+    std::vector<double> bins(4 * ((size_t)ns + 1), 0.0);
+    for (int i = 0; i < P.n_owned; ++i)
+      AddForce(r.xs, w, P.x + 3 * (size_t)i, P.mass[i] * P.acc[3 * (size_t)i], P.mass[i] * P.acc[3 * (size_t)i + 2], S.data(), bins.data());
+    double suf[4] = {0, 0, 0, 0}; // the particles right of section k's slab: bins k + 1 .. ns
+    for (int k = ns - 1; k >= 0; --k) {
+      for (int q = 0; q < 4; ++q) suf[q] += bins[4 * (size_t)(k + 1) + q];
+      double *Sk = &S[(size_t)S_COUNT * k];
+      Sk[S_FZ] += suf[0], Sk[S_FX] += suf[1], Sk[S_ZFX] += suf[2], Sk[S_XFZ] += suf[3];
+    }
   }
   if (s->mpi.rank == 0 && s->model->cage >= 0) { // MPI: the replicated cage counted once
     const BodyState &b = s->bodies[s->model->cage];
@@ -197,7 +236,7 @@ PetscErrorCode SectionRecorderRecord(Solver *s)
         lo = std::fmin(lo, xn[0]), hi = std::fmax(hi, xn[0]), z += 0.125 * xn[2];
       }
       const double *sg = &b.stress[6 * (size_t)e];
-      AddItem(r.xs, w, lo, hi, z, z - b.body->cell_x0[3 * e + 2], b.vol0[e], sg[SXX], sg[SZX], S.data());
+      AddItem(r.xs, w, lo, hi, z, z - b.body->cell_x0[3 * e + 2], b.vol0[e], b.vol0[e], true, sg[SXX], sg[SZX], S.data());
     }
   }
   if (s->mpi.size > 1) PetscCallMPI(MPI_Reduce(s->mpi.rank == 0 ? MPI_IN_PLACE : S.data(), S.data(), (int)S.size(), MPI_DOUBLE, MPI_SUM, 0, s->mpi.comm));
@@ -205,9 +244,10 @@ PetscErrorCode SectionRecorderRecord(Solver *s)
     r.time.push_back(s->t);
     for (int k = 0; k < ns; ++k) {
       const double *Sk = &S[(size_t)S_COUNT * k];
-      const double zc = r.z_ref + (Sk[S_V] > 0.0 ? Sk[S_DZ] / Sk[S_V] : 0.0);
-      r.V.push_back(-Sk[S_XZ] / w);
-      r.M.push_back(-(Sk[S_ZXX] - zc * Sk[S_XX]) / w);
+      const double zc = r.z_ref + (Sk[S_V0] > 0.0 ? Sk[S_DZ] / Sk[S_V0] : 0.0), xs = r.xs[k];
+      // stress sums: the cage (and the concrete in the stress form); force sums: the concrete in the force form
+      r.V.push_back(-Sk[S_XZ] / w + Sk[S_FZ]);
+      r.M.push_back(-(Sk[S_ZXX] - zc * Sk[S_XX]) / w + (Sk[S_ZFX] - zc * Sk[S_FX]) - (Sk[S_XFZ] - xs * Sk[S_FZ]));
     }
   }
   r.last_t = s->t;
@@ -241,9 +281,14 @@ PetscErrorCode SectionRecorderWrite(Solver *s, bool complete)
                    "about z_c = z_centroid (gross-section centroid, mid-height of the undeformed beam) plus the section's mean vertical "
                    "displacement (volume-weighted over the slab)",
                    &good);
-      H5AttrString(f, "slab", "resultants = slab integral of the concrete (SPH) and bar-cage (Hex8) stresses / section_width; items "
-                              "weighted by the fraction of their x-extent inside the slab",
+      H5AttrString(f, "slab",
+                   r.set.method == SECTION_METHOD_STRESS
+                     ? "resultants = slab integral of the concrete (SPH) and bar-cage (Hex8) stresses / section_width; items weighted by "
+                       "the fraction of their x-extent inside the slab"
+                     : "resultants = concrete: SPH internal forces weighted by phi, rising linearly 0 -> 1 across the slab; bar cage: "
+                       "slab integral of its cell stresses / section_width (cells weighted by the fraction of their x-extent inside the slab)",
                    &good);
+      H5AttrString(f, "method", r.set.method == SECTION_METHOD_STRESS ? "stress" : "force", &good);
       H5AttrDouble(f, "z_centroid", r.z_ref, &good);
       H5AttrDouble(f, "section_width", r.set.width, &good);
       H5AttrDouble(f, "section_spacing", r.set.spacing, &good);
@@ -298,6 +343,7 @@ void SectionRecorderDescribeJson(const Solver *s, JsonWriter &w)
     w.Integer("rows", (long long)r.time.size());
     w.Number("spacing_m", r.set.spacing).Number("width_m", r.set.width).Number("interval_s", r.set.interval);
     w.Number("z_centroid_m", r.z_ref);
+    w.String("method", r.set.method == SECTION_METHOD_STRESS ? "stress" : "force");
     w.Integer("candidate_cage_cells", (long long)r.cells.size());
   }
   w.EndObject();
