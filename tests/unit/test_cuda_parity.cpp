@@ -158,6 +158,10 @@ void Run(const Opts &opts, const char *backend, int steps, RunOut *out)
     }
     A.Add("energies (internal, hourglass, av, as, contact, bond, external)",
           {s.e.internal, s.e.hourglass, s.e.av, s.e.as, s.e.contact, s.e.bond, s.e.external});
+    // recorders (a row every step here): every section row, the regional energies
+    A.Add("section recorder V_z (every row) force", s.sections.V);
+    A.Add("section recorder M_y (every row) moment", s.sections.M);
+    A.Add("regional energies (left, right), J", {s.regions.E[0], s.regions.E[1]});
     REQUIRE(SolverDestroy(&s) == 0);
   }
   REQUIRE(ModelDestroy(&m) == 0);
@@ -179,6 +183,8 @@ double NoiseFloor(const std::string &name)
   if (ends("displacement")) return 1e-12;                                          // m
   if (ends("velocity")) return 1e-9;                                               // m/s
   if (ends("acceleration")) return 1e-6;                                           // m/s^2
+  if (ends("moment")) return 1e-3;                                                 // N m
+  if (ends(", J")) return 1e-6;                                                    // J
   return 0.0;
 }
 
@@ -305,6 +311,25 @@ TEST_CASE("CUDA and host histories agree: CSCM concrete", "[cuda]")
     return;
   }
   HistoryParity("cscm");
+}
+
+TEST_CASE("CUDA and host section recorders agree in the stress form", "[cuda]")
+{
+  SkipWithoutGpu();
+  Opts opts = CoarseCase("elastic");
+  opts.push_back({"-section_method", "stress"});
+  RunOut h, c;
+  Run(opts, "host", 50, &h);
+  Run(opts, "cuda", 50, &c);
+  for (size_t k = 0; k < h.state.a.size(); ++k) {
+    const std::string &name = h.state.a[k].first;
+    if (name.rfind("section recorder", 0) != 0) continue;
+    size_t i = 0;
+    const double d = ArrayDiff(h.state.a[k].second, c.state.a[k].second, &i, 1e-3);
+    INFO(name << ": largest difference " << d << " relative (item " << i << ")");
+    CHECK(h.state.a[k].second.size() > 100);
+    CHECK(d <= 1e-8);
+  }
 }
 
 TEST_CASE("CUDA and host states agree step by step (first diverging array)", "[cuda]")
