@@ -5,7 +5,9 @@ Writes a PNG of the final frame of DIR/fields/particles_NNNNN.h5 and one more fo
 each time given with --times (the nearest frame). Particles are binned on an x-z
 grid of about one particle spacing; each bin shows the largest damage through the
 width (y), so a crack on any y-layer is visible. Detached fragments are outlined
-when DIR/fragments.csv exists and the field file has a per-particle 'fragment' id.
+when DIR/fragments.csv exists and the field file has a per-particle 'fragment' id
+(the solver's fragment finder: fragment number >= 1, -1 for the main body and every
+particle not in a fragment; fragments.csv has one row per fragment per time).
 """
 import argparse
 import os
@@ -16,7 +18,7 @@ import rcpost  # noqa: E402  (first: it re-runs the script under Debian Python i
 
 import numpy as np  # noqa: E402
 
-FRAGMENT_COLUMNS = ("fragment_id", "n_particles", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps")
+FRAGMENT_COLUMNS = ("time_s", "fragment", "count", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps", "rel_speed_mps")
 
 
 def build_parser():
@@ -128,13 +130,15 @@ def draw(frame, name_pos, h, case, fragments):
         float(d.max()), int(np.sum(d > 0.5)), n, h[0] * 1e3, h[1] * 1e3)
     if fragments is not None and "fragment" in frame:
         frag = frame["fragment"].astype(int)
-        sel = frag != 0
+        sel = frag > 0
         if np.any(sel):
             ax.scatter(pos[sel, 0] * 1e3, pos[sel, 2] * 1e3, s=6, facecolors="none", edgecolors="red", lw=0.5,
                        label="detached fragments: %d piece(s), %d particle(s)"
                        % (len(np.unique(frag[sel])), int(sel.sum())))
             ax.legend(loc="upper right", fontsize=8)
-        sub += "; fragments.csv lists %d fragment(s)" % len(fragments["fragment_id"])
+        ft = fragments["time_s"]
+        here = np.abs(ft - frame["time_s"]) <= 1e-9 * max(abs(frame["time_s"]), 1e-12)
+        sub += "; fragments.csv lists %d fragment(s) at this time" % int(np.sum(here))
     ax.set_title(title + "\n" + sub, fontsize=10)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")

@@ -134,7 +134,7 @@ def write_fields(run_dir, frames, h=0.01, lx=1.2, ly=0.1, lz=0.15, squeeze_side=
             side = np.where(x0[:, 0] < 0.6, -1, 1).astype(np.int32)
             g["side"] = side.reshape(n, 1) if squeeze_side else side
             if fragment:
-                frag = np.zeros(n, dtype=np.int32)
+                frag = np.full(n, -1.0)  # as the solver writes it: reals, -1 outside fragments
                 frag[(np.abs(x0[:, 0] - 0.6) < 0.02) & (x0[:, 2] < 0.02)] = 1
                 g["fragment"] = frag
     return x0

@@ -111,7 +111,7 @@ class DamagePlot(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         self.assertEqual(red_pixels(os.path.join(d, "nofrag.png")), 0)  # no fragments.csv: not drawn
         with open(os.path.join(d, "fragments.csv"), "w") as f:
-            f.write("fragment_id,n_particles,mass_kg,cx_m,cy_m,cz_m,speed_mps\n1,40,0.094,0.6,0.05,0.01,1.3\n")
+            f.write("time_s,fragment,count,mass_kg,cx_m,cy_m,cz_m,speed_mps,rel_speed_mps\n0.03,1,40,0.094,0.6,0.05,0.01,1.3,1.1\n")
         rc, _, err = call([d, "--out", os.path.join(d, "frag.png")])
         self.assertEqual(rc, 0, err)
         self.assertGreater(red_pixels(os.path.join(d, "frag.png")), 20)
