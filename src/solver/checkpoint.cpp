@@ -50,12 +50,6 @@ PetscErrorCode CkptArray(PetscViewer viewer, bool write, const char name[], std:
 PetscErrorCode CkptRecorders(Solver *s, PetscViewer viewer, bool write)
 {
   PetscFunctionBeginUser;
-  if (!write) {
-    PetscBool has;
-    PetscCall(PetscViewerHDF5HasGroup(viewer, "/recorders", &has));
-    PetscCheck(has, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED,
-               "-restart: the checkpoint has no recorder state (written by an older rcimpact): run the case from the start");
-  }
   std::vector<double> sec, reg, frag;
   if (write) {
     SectionRecorderPack(s->sections, &sec);
@@ -95,6 +89,13 @@ PetscErrorCode CkptRecorders(Solver *s, PetscViewer viewer, bool write)
 PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
 {
   PetscFunctionBeginUser;
+  if (!write) {
+    // the recorders' state (and the particles' work accumulators) came with them
+    PetscBool has;
+    PetscCall(PetscViewerHDF5HasGroup(viewer, "/recorders", &has));
+    PetscCheck(has, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED,
+               "-restart: the checkpoint has no recorder state (written by an older rcimpact): run the case from the start");
+  }
   // Scalars: time, counters, energies, recorder clocks, field frames. The
   // energies and particle-steps are stored as sums over ranks; at a restart
   // rank 0 carries them (the shares of the others start from 0).
