@@ -54,7 +54,7 @@ PetscErrorCode CkptRecorders(Solver *s, PetscViewer viewer, bool write)
   if (write) {
     SectionRecorderPack(s->sections, &sec);
     const RegionRecorder &r = s->regions;
-    reg = {r.E[0], r.E[1], r.next, r.last_t};
+    reg = {r.E[0], r.E[1], r.next, r.last_t, r.W_net[0], r.W_net[1]};
     const FragmentRecorder &f = s->fragments;
     frag = {(double)f.next_index, (double)f.ran_t.size()};
     frag.insert(frag.end(), f.ran_t.begin(), f.ran_t.end());
@@ -73,9 +73,9 @@ PetscErrorCode CkptRecorders(Solver *s, PetscViewer viewer, bool write)
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   if (!write) {
     PetscCall(SectionRecorderUnpack(&s->sections, sec));
-    PetscCheck(reg.size() == 4 && frag.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: recorder state not readable");
+    PetscCheck(reg.size() == 6 && frag.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: recorder state not readable");
     RegionRecorder &r = s->regions;
-    r.E[0] = reg[0], r.E[1] = reg[1], r.next = reg[2], r.last_t = reg[3];
+    r.E[0] = reg[0], r.E[1] = reg[1], r.next = reg[2], r.last_t = reg[3], r.W_net[0] = reg[4], r.W_net[1] = reg[5];
     FragmentRecorder &f = s->fragments;
     const size_t nr = (size_t)frag[1];
     PetscCheck(frag.size() == 2 + 2 * nr, PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "-restart: fragment recorder state not readable");

@@ -20,20 +20,22 @@ PetscErrorCode RegionIntervalFromOptions(const CaseOptions *c, double *interval)
   PetscFunctionReturn(0);
 }
 
-void RegionTakeWork(int n, double *w, const double *x0, double dx, double x_i, double dE[2])
+void RegionTakeWork(int n, double *w, const double *x0, double dx, double x_i, double dE[2], double net[2])
 {
   for (int q = 0; q < n; ++q) {
-    const double W = RegionTakePositiveWork(&w[q]);
+    const double raw = w[q], W = RegionTakePositiveWork(&w[q]);
     const double x = x0[3 * (size_t)q], f = RegionLeftFraction(x - 0.5 * dx, x + 0.5 * dx, x_i);
     dE[0] += f * W, dE[1] += (1.0 - f) * W;
+    if (net) net[0] += f * raw, net[1] += (1.0 - f) * raw;
   }
 }
 
-void RegionTakeWorkCells(int n, double *w, const double *left, double dE[2])
+void RegionTakeWorkCells(int n, double *w, const double *left, double dE[2], double net[2])
 {
   for (int q = 0; q < n; ++q) {
-    const double W = RegionTakePositiveWork(&w[q]);
+    const double raw = w[q], W = RegionTakePositiveWork(&w[q]);
     dE[0] += left[q] * W, dE[1] += (1.0 - left[q]) * W;
+    if (net) net[0] += left[q] * raw, net[1] += (1.0 - left[q]) * raw;
   }
 }
 
@@ -66,6 +68,7 @@ PetscErrorCode RegionRecorderSetup(Solver *s)
     }
   }
   r.E[0] = r.E[1] = 0.0;
+  r.W_net[0] = r.W_net[1] = 0.0;
   r.next = 0, r.last_t = -1;
   PetscFunctionReturn(0);
 }
@@ -74,16 +77,17 @@ PetscErrorCode RegionRecorderRecord(Solver *s)
 {
   RegionRecorder &r = s->regions;
   PetscFunctionBeginUser;
-  double dE[2] = {0.0, 0.0};
-  RegionTakeWork(s->np, s->work.data(), s->x0.data(), r.particle_dx, r.x_i, dE);
+  double dE[4] = {0.0, 0.0, 0.0, 0.0}; // positive left, right; net left, right
+  RegionTakeWork(s->np, s->work.data(), s->x0.data(), r.particle_dx, r.x_i, dE, dE + 2);
   if (s->model->cage >= 0) {
     BodyState &b = s->bodies[s->model->cage];
-    double dc[2] = {0.0, 0.0};
-    RegionTakeWorkCells((int)b.work.size(), b.work.data(), r.cell_left.data(), dc);
-    for (int k = 0; k < 2; ++k) dE[k] += s->mpi.body_share * dc[k]; // MPI: the replicated cage counted once
+    double dc[4] = {0.0, 0.0, 0.0, 0.0};
+    RegionTakeWorkCells((int)b.work.size(), b.work.data(), r.cell_left.data(), dc, dc + 2);
+    for (int k = 0; k < 4; ++k) dE[k] += s->mpi.body_share * dc[k]; // MPI: the replicated cage counted once
   }
-  if (s->mpi.size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dE, 2, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  if (s->mpi.size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dE, 4, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
   r.E[0] += dE[0], r.E[1] += dE[1];
+  r.W_net[0] += dE[2], r.W_net[1] += dE[3];
   const double En = r.E[r.near], Ef = r.E[1 - r.near];
   PetscCall(HistoryWriteRow(&r.out, {s->t, r.E[0], r.E[1], En, Ef, En / r.a_n, Ef / r.a_f}));
   r.last_t = s->t;
@@ -102,6 +106,7 @@ void RegionRecorderDescribeJson(const Solver *s, JsonWriter &w)
     w.String("file", "regions.csv");
     w.Number("interval_s", r.interval);
     w.Number("E_left_J", r.E[0]).Number("E_right_J", r.E[1]);
+    w.Number("W_net_left_J", r.W_net[0]).Number("W_net_right_J", r.W_net[1]);
   }
   w.EndObject();
 }

@@ -25,7 +25,12 @@
 // n is the shorter-span side, a_n = min(x_i - x_L, x_R - x_i); when both
 // spans are equal (e = 0) n is the right side (the side of a positive
 // -impact_offset, to which every eccentric case shifts the impact point).
-// Ebar = E / a.
+// Ebar = E / a. The clamp counts every loading of an item and none of its
+// unloadings: where items vibrate elastically over several intervals (the
+// default interval, 10 us, splits the beam's through-depth wave periods) E
+// exceeds the stored and dissipated energy (the coarse elastic impact: E
+// about three times the net work at 2 ms). run.json "regions" also gives
+// the net stress work per side (W_net_left_J, W_net_right_J, no clamp).
 //
 // DIR/regions.csv (rank 0; .part while running, renamed when the run
 // completes; rows up to a checkpoint kept at a restart), one row per interval:
@@ -49,7 +54,8 @@ struct RegionRecorder {
   std::vector<double> cell_left; // [ne of the cage] part of each cage cell left of x_i
   double x_i = 0, x_L = 0, x_R = 0, a_n = 0, a_f = 0;
   int near = 1;              // 0: the left side is the shorter span, 1: the right
-  double E[2] = {0.0, 0.0};  // cumulative positive work, left and right, J (global)
+  double E[2] = {0.0, 0.0};     // cumulative positive work, left and right, J (global)
+  double W_net[2] = {0.0, 0.0}; // cumulative net stress work (no clamp), J (global)
   double next = 0, last_t = -1;
   HistoryWriter out;
 };
@@ -59,10 +65,10 @@ PetscErrorCode RegionIntervalFromOptions(const CaseOptions *c, double *interval)
 
 // Sums max(w_q, 0) of particles 0..n-1 into dE[0] (left) and dE[1] (right),
 // split by the part of each particle's lattice cell [x0 - dx/2, x0 + dx/2]
-// left of x_i; zeroes w.
-void RegionTakeWork(int n, double *w, const double *x0, double dx, double x_i, double dE[2]);
+// left of x_i, and w_q itself into net (when not null); zeroes w.
+void RegionTakeWork(int n, double *w, const double *x0, double dx, double x_i, double dE[2], double net[2] = nullptr);
 // The same for cells with their left parts given.
-void RegionTakeWorkCells(int n, double *w, const double *left, double dE[2]);
+void RegionTakeWorkCells(int n, double *w, const double *left, double dE[2], double net[2] = nullptr);
 
 struct Solver;
 class JsonWriter;

@@ -48,6 +48,9 @@ reg = j["regions"]
 assert reg["near_side"] == "right" and abs(reg["x_i"] - 0.6) < 1e-12 and abs(reg["a_n"] - 0.5) < 1e-12 and abs(reg["a_f"] - 0.5) < 1e-12, reg
 assert abs(reg["x_L"] - 0.1) < 1e-12 and abs(reg["x_R"] - 1.1) < 1e-12, reg
 assert np.array_equal(En, Er) and np.allclose(Ebn, Er / 0.5, rtol=1e-15)
+# the positive work bounds the net stress work of each side, which is the stored elastic energy here
+assert reg["W_net_left_J"] > 0 and reg["E_left_J"] >= reg["W_net_left_J"] and reg["E_right_J"] >= reg["W_net_right_J"], reg
+assert abs(reg["W_net_left_J"] - reg["W_net_right_J"]) < 1e-9 * reg["W_net_left_J"], reg
 with h5py.File(f"{d}/sections.h5", "r") as f:
     assert int(f.attrs["complete"]) == 1
     x, t, V, M = f["x"][:], f["time"][:], f["V_z"][:], f["M_y"][:]
@@ -64,6 +67,7 @@ fr = list(csv.reader(open(f"{d}/fragments.csv")))
 assert fr[0] == ["time_s", "fragment", "count", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps", "rel_speed_mps"], fr[0]
 assert j["fragments"]["times_s"][0] >= 1e-3 and len(j["fragments"]["times_s"]) == 2, j["fragments"]
 print(f"recorders: central impact: E_left {El[-1]:.3f} J, E_right {Er[-1]:.3f} J (largest relative difference {asym:.1e}), "
+      f"(net {reg['W_net_left_J']:.3f} J, {reg['W_net_right_J']:.3f} J), "
       f"V antisymmetric to {Vsym:.1e}, M symmetric to {Msym:.1e}, peak M at midspan {np.max(M[:, 11]):.0f} N m, "
       f"{len(fr) - 1} fragment rows at t = {j['fragments']['times_s']}")
 PY
