@@ -18,6 +18,7 @@ import rcpost  # noqa: E402  (first: it re-runs the script under Debian Python i
 
 import numpy as np  # noqa: E402
 
+# fragments.csv as the solver writes it: one row per fragment per listed time.
 FRAGMENT_COLUMNS = ("time_s", "fragment", "count", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps", "rel_speed_mps")
 
 
@@ -130,15 +131,15 @@ def draw(frame, name_pos, h, case, fragments):
         float(d.max()), int(np.sum(d > 0.5)), n, h[0] * 1e3, h[1] * 1e3)
     if fragments is not None and "fragment" in frame:
         frag = frame["fragment"].astype(int)
-        sel = frag > 0
+        sel = frag > 0  # the solver writes -1 outside fragments
         if np.any(sel):
             ax.scatter(pos[sel, 0] * 1e3, pos[sel, 2] * 1e3, s=6, facecolors="none", edgecolors="red", lw=0.5,
                        label="detached fragments: %d piece(s), %d particle(s)"
                        % (len(np.unique(frag[sel])), int(sel.sum())))
             ax.legend(loc="upper right", fontsize=8)
-        ft = fragments["time_s"]
-        here = np.abs(ft - frame["time_s"]) <= 1e-9 * max(abs(frame["time_s"]), 1e-12)
-        sub += "; fragments.csv lists %d fragment(s) at this time" % int(np.sum(here))
+        last = np.asarray(fragments["time_s"], dtype=float)
+        n_last = int((last == last.max()).sum()) if len(last) else 0
+        sub += "; fragments.csv lists %d fragment(s) at the last time" % n_last
     ax.set_title(title + "\n" + sub, fontsize=10)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
