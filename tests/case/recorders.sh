@@ -72,8 +72,9 @@ print(f"recorders: central impact: E_left {El[-1]:.3f} J, E_right {Er[-1]:.3f} J
       f"{len(fr) - 1} fragment rows at t = {j['fragments']['times_s']}")
 PY
 
-# ---- restart to the bit and MPI parity (500 steps)
-common=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -history_interval 2e-6 -field_interval 0 -fragment_times 1e-4,2e-4)
+# ---- restart to the bit and MPI parity (500 steps; the flat head meets the beam within them)
+common=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -impactor_head flat -history_interval 2e-6 -field_interval 0
+        -fragment_times 1e-4,2e-4)
 run full 1 "${common[@]}" -max_steps 500
 dt=$("$py" -c "import json; print(json.load(open('$tmp/full/run.json'))['dt_s'])")
 tc=$("$py" -c "print(230.5 * $dt)")
@@ -97,13 +98,14 @@ for k in a:
     assert a[k].shape == b[k].shape and np.array_equal(a[k], b[k]), f"restart: sections.h5 {k} differs"
 assert len(a["time"]) > 100
 worst = 0.0
+assert np.max(np.abs(a["V_z"])) > 1e3, "no impact within the 500 steps"
 for k in ("V_z", "M_y"):
     assert a[k].shape == c[k].shape
-    worst = max(worst, np.max(np.abs(a[k] - c[k])) / np.max(np.abs(a[k])))
+    worst = max(worst, np.max(np.abs(a[k] - c[k])) / max(np.max(np.abs(a[k])), 1.0))  # noise floor 1 N, 1 N m
 ra = np.array([[float(v) for v in r] for r in list(csv.reader(open(f"{full}/regions.csv")))[1:]])
 rc = np.array([[float(v) for v in r] for r in list(csv.reader(open(f"{mpi2}/regions.csv")))[1:]])
 assert ra.shape == rc.shape and len(ra) > 100
-worst_r = np.max(np.abs(ra - rc) / np.maximum(np.max(np.abs(ra), axis=0), 1e-300))
+worst_r = np.max(np.abs(ra - rc) / np.maximum(np.max(np.abs(ra), axis=0), 1e-3))  # noise floor 1 mJ (and 1 ms, 1 mJ/m)
 assert worst < 1e-8 and worst_r < 1e-8, (worst, worst_r)
 print(f"recorders: restart: {len(a['time'])} section rows, regions and fragments identical to the bit; "
       f"2 ranks vs 1: sections {worst:.1e}, regions {worst_r:.1e}")

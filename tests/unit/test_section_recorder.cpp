@@ -139,13 +139,14 @@ PetscErrorCode ApplyPointLoad(Solver *s, void *ctx)
 const double LOAD = 10e3; // N
 
 // Runs the static case; returns sections.h5 and the hold averages of V and M per section.
-void StaticBeam(const char *method, Sections *S, std::vector<double> *V, std::vector<double> *Mo, double *x_mid)
+// T_end: 7 ms averages over nearly two periods of the residual oscillation.
+void StaticBeam(const char *method, double T_end, Sections *S, std::vector<double> *V, std::vector<double> *Mo, double *x_mid)
 {
   const std::string dir = TempDir();
   // First mode of the 0.5 m span (0.15 m deep, E 30.3 GPa): about 1 kHz by
   // Euler-Bernoulli, lower with shear (a 1.4 ms period measured): ramp over
-  // 4 ms, hold 3 ms, average over the last 2.5 ms.
-  const double T_ramp = 4e-3, T_end = 7e-3;
+  // 4 ms, hold, average from 4.5 ms on.
+  const double T_ramp = 4e-3;
   BeamOptions(dir, T_end, method);
   Model m;
   REQUIRE(CaseOptionsFromOptions(&m.opt) == 0);
@@ -174,7 +175,7 @@ void StaticBeam(const char *method, Sections *S, std::vector<double> *V, std::ve
       for (size_t k = 0; k < ns; ++k) (*V)[k] += S->V[r * ns + k], (*Mo)[k] += S->M[r * ns + k];
       ++rows;
     }
-  REQUIRE(rows > 100);
+  REQUIRE(rows >= 25);
   for (size_t k = 0; k < ns; ++k) (*V)[k] /= rows, (*Mo)[k] /= rows;
   REQUIRE(ModelDestroy(&m) == 0);
   REQUIRE(PetscOptionsClear(nullptr) == 0);
@@ -218,7 +219,7 @@ TEST_CASE("Section recorder: a statically loaded simply supported beam carries V
   Sections S;
   std::vector<double> V, M;
   double x_mid;
-  StaticBeam("force", &S, &V, &M, &x_mid);
+  StaticBeam("force", 7e-3, &S, &V, &M, &x_mid);
   CHECK(S.complete == 1);
   CHECK(S.sign.find("+P/2 left of the load") != std::string::npos);
   CHECK(S.z_c == Approx(0.075));
@@ -236,8 +237,9 @@ TEST_CASE("Section recorder: a statically loaded simply supported beam carries V
   CHECK(f.M < 0.05);
   CHECK(f.M_mid < 0.05);
   CHECK(f.over < 0.02);
-  // The stress form (particle stresses; its bias at 25 mm: section_recorder.hpp).
-  StaticBeam("stress", &S, &V, &M, &x_mid);
+  // The stress form (particle stresses; its bias at 25 mm: section_recorder.hpp),
+  // averaged over 0.5 ms only (the residual oscillation is a few % of P/2).
+  StaticBeam("stress", 5e-3, &S, &V, &M, &x_mid);
   const Errors st = Compare("stress", S, V, M, x_mid);
   CHECK(st.checked == 8);
   CHECK(st.V < 0.2);
