@@ -4,8 +4,8 @@
 A results folder holds one folder per case, named by the case (S4C45E2, S4C35S1, ...), as
 written by `rcimpact -output_dir RESULTS/<case>`. Per case this module reads
 
-  run.json        status, model.case, the "regions" block {x_impact, x_support_left,
-                  x_support_right, a_n, a_f, near_side} (else model.options x_*_m)
+  run.json        status, model.case, the "regions" block {x_i, x_L, x_R (or x_impact,
+                  x_support_left, x_support_right), a_n, a_f, near_side} (else model.options x_*_m)
   history.csv     F1, Tp and the impact onset, through rcpost (one rule for every case)
   sections.h5     /time (nt), /x (ns), /V_z and /M_y (nt x ns): sectional resultants
   regions.csv     cumulative positive stress work per side: E_left_J, E_right_J, ...
@@ -242,6 +242,7 @@ class Geometry:
 
 
 GEOMETRY_KEYS = ("x_impact", "x_support_left", "x_support_right")
+SOLVER_GEOMETRY_KEYS = (("x_i", "x_impact"), ("x_L", "x_support_left"), ("x_R", "x_support_right"))
 
 
 def _number(value, where):
@@ -260,6 +261,12 @@ def _regions_block(run):
     block = run.get("regions")
     if block is None and isinstance(run.get("model"), dict):
         block = run["model"].get("regions")
+    if isinstance(block, dict):
+        # The solver writes x_i, x_L, x_R (src/solver/recorder_hooks.cpp); the long names are accepted too.
+        block = dict(block)
+        for short, long_name in SOLVER_GEOMETRY_KEYS:
+            if long_name not in block and short in block:
+                block[long_name] = block[short]
     return block
 
 

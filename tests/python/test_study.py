@@ -95,7 +95,8 @@ def write_case(root, name, x_i, x_l, x_r, beam, V, M, E, f1=40e3, status="comple
     run = {"status": status, "model": {"case": name, "options": {
         "x_impact_m": x_i, "x_left_support_m": x_l, "x_right_support_m": x_r, "beam_length_m": beam}}}
     if regions_block:
-        run["regions"] = {"x_impact": x_i, "x_support_left": x_l, "x_support_right": x_r,
+        # the solver's names (src/solver/region_energy.cpp)
+        run["regions"] = {"x_i": x_i, "x_L": x_l, "x_R": x_r,
                           "a_n": min(a_l, a_r), "a_f": max(a_l, a_r), "near_side": near_side or near}
     with open(os.path.join(d, "run.json"), "w") as f:
         json.dump(run, f)
