@@ -118,6 +118,9 @@ void Run(const Opts &opts, const char *backend, int steps, RunOut *out)
   const std::string dir = TempDir() + "/run";
   REQUIRE(PetscOptionsClear(nullptr) == 0);
   REQUIRE(PetscOptionsInsertString(nullptr, "-options_file tests/case/coarse_elastic.opts") == 0);
+  // A flat head meets the beam within the first 200 steps (the case files' rounded
+  // head touches later): the comparison must cover contact.
+  REQUIRE(PetscOptionsSetValue(nullptr, "-impactor_head", "flat") == 0);
   for (const auto &kv : opts) REQUIRE(PetscOptionsSetValue(nullptr, kv.first.c_str(), kv.second.c_str()) == 0);
   REQUIRE(PetscOptionsSetValue(nullptr, "-backend", backend) == 0);
   REQUIRE(PetscOptionsSetValue(nullptr, "-max_steps", std::to_string(steps).c_str()) == 0);
