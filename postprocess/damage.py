@@ -92,7 +92,11 @@ def model_spacing(run_dir):
     """(h_x, h_z) of the particle lattice from model.json (concrete.lattice_spacing_m or
     concrete.spacing_m) when the solver wrote it, else None."""
     model = rcpost.read_json(os.path.join(run_dir, "model.json")) or {}
-    conc = model.get("concrete")
+    return concrete_spacing(model.get("concrete"))
+
+
+def concrete_spacing(conc):
+    """(h_x, h_z) from a model "concrete" block (lattice_spacing_m, else spacing_m), else None."""
     if not isinstance(conc, dict):
         return None
     lat = conc.get("lattice_spacing_m")

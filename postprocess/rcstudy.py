@@ -396,18 +396,9 @@ def read_fragments(path):
 
 def lattice_spacing(case_dir, run):
     """(h_x, h_z) for the damage picture: run.json model.concrete, else model.json, else None."""
+    import damage  # the damage picture script's readers of the model's concrete block
     conc = ((run or {}).get("model") or {}).get("concrete") if isinstance((run or {}).get("model"), dict) else None
-    if isinstance(conc, dict):
-        lat = conc.get("lattice_spacing_m")
-        try:
-            if isinstance(lat, list) and len(lat) == 3 and float(lat[0]) > 0 and float(lat[2]) > 0:
-                return float(lat[0]), float(lat[2])
-            if float(conc.get("spacing_m", 0)) > 0:
-                return (float(conc["spacing_m"]),) * 2
-        except (TypeError, ValueError):
-            pass
-    import damage  # model.json reader of the damage picture script
-    return damage.model_spacing(case_dir)
+    return damage.concrete_spacing(conc) or damage.model_spacing(case_dir)
 
 
 class Case:
