@@ -631,6 +631,12 @@ class Study:
 # ---------------------------------------------------------------------------
 # Damage picture of a case (final frame, side view), in the local coordinate s
 # ---------------------------------------------------------------------------
+def fragment_mask(fragment):
+    """Particles in a detached fragment: the solver numbers fragments 1, 2, ... and writes -1
+    for every other particle (as reals)."""
+    return np.asarray(fragment, dtype=float).reshape(-1).astype(int) > 0
+
+
 def damage_view(case, side, coords="coords"):
     """Final-frame damage projected on (s, z) with the max through the width; s toward `side`'s
     support. Returns dict(grid, extent (s_lo, s_hi, z_lo, z_hi) in m, time_s, max, n_fragment)."""
@@ -645,6 +651,6 @@ def damage_view(case, side, coords="coords"):
             "path": path, "side": side, "h": h,
             "supports_s": (case.geom.span(side), -case.geom.span(other_side(side)))}
     if "fragment" in fr:
-        sel = fr["fragment"].astype(int) != 0
+        sel = fragment_mask(fr["fragment"])
         view["fragment_s"], view["fragment_z"] = s[sel], pos[sel, 2]
     return view

@@ -297,6 +297,11 @@ class Indicators(unittest.TestCase):
             self.assertTrue(np.all(np.abs(s_centres - 0.1) <= 0.021), (name, s_centres))
             self.assertAlmostEqual(v["max"], 1.0)
 
+    def test_fragment_mask_reads_the_solver_convention(self):
+        # -1 outside fragments, fragments numbered from 1 (src/solver/fragments.cpp), stored as reals
+        m = rcstudy.fragment_mask(np.array([-1.0, -1.0, 1.0, 2.0, -1.0, 0.0]))
+        self.assertEqual(m.tolist(), [False, False, True, True, False, False])
+
     def test_fragments_and_pulse(self):
         c = self.study.cases["S4C45E0"]
         self.assertEqual(c.fragments["count"], 2)  # at the last time listed
