@@ -5,6 +5,7 @@
 #include <petscsys.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "material/concrete_model.hpp"
@@ -141,4 +142,23 @@ inline double SphTestElasticEnergyDensity(const ElasticParams &e, const double s
   const double tr = s[0] + s[1] + s[2];
   const double ss = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + 2.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);
   return 0.5 * ((1.0 + e.nu) / e.E * ss - e.nu / e.E * tr * tr);
+}
+
+// nx x ny x nz lattice jittered by +-jitter dx, with random velocities (+-5 m/s),
+// stresses (+-20 MPa), masses (+-30 %), densities (+-5 %) and sound speeds
+// (3700 m/s +-10 %); every tenth particle failed. The draws come in that order.
+inline void SphTestDisordered(SphTestStore &st, int nx, int ny, int nz, double dx, double jitter, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  SphTestLattice(st, nx, ny, nz, dx, 2400.0);
+  for (int i = 0; i < st.n; ++i) {
+    for (int d = 0; d < 3; ++d) st.x[3 * i + d] += jitter * dx * U(gen);
+    for (int d = 0; d < 3; ++d) st.v[3 * i + d] = 5.0 * U(gen);
+    for (int k = 0; k < 6; ++k) st.stress[6 * i + k] = 20e6 * U(gen);
+    st.mass[i] *= 1.0 + 0.3 * U(gen);
+    st.rho[i] *= 1.0 + 0.05 * U(gen);
+    st.cs[i] = 3700.0 * (1.0 + 0.1 * U(gen));
+    st.failed[i] = (i % 10 == 3) ? 1.0 : 0.0;
+  }
 }

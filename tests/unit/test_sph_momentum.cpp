@@ -14,18 +14,7 @@ namespace {
 // of the particles failed.
 void RandomState(SphTestStore &st, double dx, unsigned seed)
 {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  SphTestLattice(st, 10, 8, 7, dx, 2400.0);
-  for (int i = 0; i < st.n; ++i) {
-    for (int d = 0; d < 3; ++d) st.x[3 * i + d] += 0.2 * dx * U(gen);
-    for (int d = 0; d < 3; ++d) st.v[3 * i + d] = 5.0 * U(gen);
-    for (int k = 0; k < 6; ++k) st.stress[6 * i + k] = 20e6 * U(gen);
-    st.mass[i] *= 1.0 + 0.3 * U(gen);
-    st.rho[i] *= 1.0 + 0.05 * U(gen);
-    st.cs[i] = 3700.0 * (1.0 + 0.1 * U(gen));
-    st.failed[i] = (i % 10 == 3) ? 1.0 : 0.0;
-  }
+  SphTestDisordered(st, 10, 8, 7, dx, 0.2, seed);
 }
 
 double SumMomentumRate(const SphTestStore &st, double out[3], double *scale)
