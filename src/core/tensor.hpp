@@ -155,14 +155,17 @@ RC_HDI void Sym6Eigenvalues(const double s[6], double ev[3])
     return;
   }
   const double p2 = (s[0] - q) * (s[0] - q) + (s[1] - q) * (s[1] - q) + (s[2] - q) * (s[2] - q) + 2.0 * p1;
-  const double p = sqrt(p2 / 6.0);
-  double B[6] = {(s[0] - q) / p, (s[1] - q) / p, (s[2] - q) / p, s[3] / p, s[4] / p, s[5] / p};
+  const double p = sqrt(p2 / 6.0), ip = 1.0 / p;
+  double B[6] = {(s[0] - q) * ip, (s[1] - q) * ip, (s[2] - q) * ip, s[3] * ip, s[4] * ip, s[5] * ip};
   double r = 0.5 * Sym6Det(B);
   if (r < -1.0) r = -1.0;
   if (r > 1.0) r = 1.0;
   const double phi = acos(r) / 3.0;
-  const double e_max = q + 2.0 * p * cos(phi);
-  const double e_min = q + 2.0 * p * cos(phi + 2.0943951023931954923);
+  // cos(phi + 2 pi/3) = -cos(phi)/2 - sin(phi) sqrt(3)/2: one sincos instead of two cos
+  // (both terms well conditioned for phi in [0, pi/3]; the same to round-off)
+  const double cn = cos(phi), sn = sin(phi);
+  const double e_max = q + 2.0 * p * cn;
+  const double e_min = q - p * (cn + 1.7320508075688772935 * sn);
   ev[2] = e_max;
   ev[0] = e_min;
   ev[1] = 3.0 * q - e_max - e_min;

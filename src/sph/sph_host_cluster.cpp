@@ -111,6 +111,7 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
   const int *SPH_RESTRICT nbr = cl.indices;
   const double h = s.h, eta2 = 0.01 * h * h;
   const double alpha = s.av_alpha, beta = s.av_beta, as_n = s.as_n;
+  const double cwc = kc.cw * inv_w_dp; // as SphMomentumKernelT
   int status = RC_STATUS_OK;
   for (int c = 0; c < cl.n_clusters; ++c) {
     const Lanes ln(cl, c);
@@ -125,36 +126,37 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
       const int j = nbr[k];
       const vd dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
       const vd r2 = dx * dx + dy * dy + dz * dz;
-      vd W, F;
-      SphKernelEvalV<KERNEL, vd>(kc, Sqrt(r2), &W, &F);
+      vd f, F;
+      SphKernelEvalScaledV<KERNEL, vd>(kc, ASM != SPH_AS_OFF ? cwc : 0.0, Sqrt(r2), &f, &F);
       const double mj = mass[j];
-      const vd gx = F * dx, gy = F * dy, gz = F * dz;
       if (FORM == SPH_MOMENTUM_CORRECTED) {
         const double *Sj = tcor + 9 * j;
-        const vd cx = vol[j] * gx, cy = vol[j] * gy, cz = vol[j] * gz;
+        const vd vf = vol[j] * F;
+        const vd cx = vf * dx, cy = vf * dy, cz = vf * dz;
         gsx += cx, gsy += cy, gsz += cz;
         ax += Sj[0] * cx + Sj[1] * cy + Sj[2] * cz;
         ay += Sj[3] * cx + Sj[4] * cy + Sj[5] * cz;
         az += Sj[6] * cx + Sj[7] * cy + Sj[8] * cz;
       } else {
         const double *Tj = tsym + 6 * j;
-        const vd cx = mj * gx, cy = mj * gy, cz = mj * gz;
+        const vd mf = mj * F;
+        const vd cx = mf * dx, cy = mf * dy, cz = mf * dz;
         gsx += cx, gsy += cy, gsz += cz;
         ax += Tj[SXX] * cx + Tj[SXY] * cy + Tj[SZX] * cz;
         ay += Tj[SXY] * cx + Tj[SYY] * cy + Tj[SYZ] * cz;
         az += Tj[SZX] * cx + Tj[SYZ] * cy + Tj[SZZ] * cz;
       }
       if (ASM != SPH_AS_OFF) {
-        const vd f = W * inv_w_dp, f2 = f * f;
+        const vd f2 = f * f;
         vd fq;
         if (ASM == SPH_AS_N4) {
           fq = f2 * f2;
         } else {
           for (int l = 0; l < VL; ++l) fq[l] = pow(f[l], as_n);
         }
-        const vd fn = mj * fq;
+        const vd fn = mj * fq * F;
         const double *Rj = asr + 6 * j;
-        const vd cx = fn * gx, cy = fn * gy, cz = fn * gz;
+        const vd cx = fn * dx, cy = fn * dy, cz = fn * dz;
         grx += cx, gry += cy, grz += cz;
         asx += Rj[SXX] * cx + Rj[SXY] * cy + Rj[SZX] * cz;
         asy += Rj[SXY] * cx + Rj[SYY] * cy + Rj[SYZ] * cz;
@@ -165,8 +167,9 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
       const vd vdx = vdx0 < 0.0 ? vdx0 : 0.0;
       const vd den = r2 + eta2;
       const vd mpi = 2.0 * mj * h * vdx * (-alpha * 0.5 * (ci + cs[j]) * den + beta * h * vdx) / (den * den * (rhoi + rho[j]));
-      pav += mpi * (du * gx + dv * gy + dw * gz);
-      avx -= mpi * gx, avy -= mpi * gy, avz -= mpi * gz;
+      const vd mpf = mpi * F;
+      pav += mpf * vdx;
+      avx -= mpf * dx, avy -= mpf * dy, avz -= mpf * dz;
     }
     for (int l = 0; l < VL; ++l) {
       if (!ln.real[l]) continue;

@@ -74,6 +74,30 @@ RC_HDI void SphKernelEvalV(const SphKernelConsts &k, T r, T *W, T *F)
   *F = k.cf * t3;
 }
 
+// The same with W scaled by a constant, f = c W (c = 1 / W(spacing) in the
+// artificial stress), c folded into the normalisation: cwc = c cw. Fewer
+// multiplies than W * c (Wendland: t^4 (2 cwc q + cwc)); the same to round-off.
+template <int KERNEL, class T>
+RC_HDI void SphKernelEvalScaledV(const SphKernelConsts &k, double cwc, T r, T *f, T *F)
+{
+  const T q = r * k.hinv;
+  if (KERNEL == SPH_KERNEL_CUBIC_SPLINE) {
+    const T a = 2.0 - q, b = 1.0 - q;
+    const T t2 = a > 0.0 ? a : 0.0, t1 = b > 0.0 ? b : 0.0;
+    *f = cwc * (0.25 * t2 * t2 * t2 - t1 * t1 * t1);
+    const T qs = q > 1.0 ? q : 1.0;
+    *F = q < 1.0 ? k.cf * (-3.0 + 2.25 * q) : -k.cf * 0.75 * t2 * t2 / qs;
+    return;
+  }
+  // Wendland: 1 - q/2 and 2 cwc q + cwc straight from r (no q)
+  const double hh = 0.5 * k.hinv;
+  const T t0 = 1.0 - hh * r;
+  const T t = t0 > 0.0 ? t0 : 0.0;
+  const T t3 = t * t * t;
+  *f = (t3 * t) * (r * (4.0 * cwc * hh) + cwc);
+  *F = k.cf * t3;
+}
+
 template <int KERNEL>
 RC_HDI void SphKernelEvalT(const SphKernelConsts &k, double r, double *W, double *F)
 {

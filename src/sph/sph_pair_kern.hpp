@@ -70,6 +70,23 @@ RC_HDI void SphSym6Quadratic(const double s[6], double a, double b, double out[6
 // result stays bounded when eigenvalues come close.
 RC_HDI void SphPositivePart(const double s[6], double sp[6])
 {
+  // Definite tensors first, from the invariants (all eigenvalues real): no
+  // eigenvalue > 0 iff I1 <= 0, I2 >= 0, I3 <= 0 (then p(l) = l^3 - I1 l^2 +
+  // I2 l - I3 > 0 for l > 0), all > 0 iff I1, I2, I3 > 0. The same branches
+  // as below, without acos and cos (37 % of the particles of the quick-start
+  // beam); they differ only where an eigenvalue is zero to round-off.
+  {
+    const double xx = s[SXX], yy = s[SYY], zz = s[SZZ], xy = s[SXY], yz = s[SYZ], zx = s[SZX];
+    const double I1 = xx + yy + zz, I2 = xx * yy + yy * zz + zz * xx - xy * xy - yz * yz - zx * zx, I3 = Sym6Det(s);
+    if (I1 <= 0.0 && I2 >= 0.0 && I3 <= 0.0) {
+      for (int k = 0; k < 6; ++k) sp[k] = 0.0;
+      return;
+    }
+    if (I1 > 0.0 && I2 > 0.0 && I3 > 0.0) {
+      for (int k = 0; k < 6; ++k) sp[k] = s[k];
+      return;
+    }
+  }
   double l[3];
   Sym6Eigenvalues(s, l); // ascending
   if (l[2] <= 0.0) {
@@ -372,49 +389,56 @@ RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, d
   double grx = 0, gry = 0, grz = 0;
   double avx = 0, avy = 0, avz = 0, asx = 0, asy = 0, asz = 0; // viscous and artificial-stress parts of acc_i
   const int kbeg = nb.offsets[i], kend = nb.offsets[i + 1];
+  const double cwc = kc.cw * inv_w_dp; // f = W / W(spacing) = SphKernelEvalScaledV's f
+  // Each term is written as a scalar factor times dx (gradW = F dx): the
+  // fewest multiplies (the momentum loops are bound by them); the host SIMD
+  // loop (sph_host_cluster.cpp) repeats these expressions.
   SPH_SIMD_REDUCTION(gsx, gsy, gsz, ax, ay, az, pav, grx, gry, grz, avx, avy, avz, asx, asy, asz)
   for (int k = kbeg; k < kend; ++k) {
     const int j = nbr[k];
     const double dx = xi - x[3 * j], dy = yi - x[3 * j + 1], dz = zi - x[3 * j + 2];
     const double r2 = dx * dx + dy * dy + dz * dz;
-    double W, F; // zero beyond the support: listed skin pairs add nothing
-    SphKernelEvalT<KERNEL>(kc, sqrt(r2), &W, &F);
+    double f, F; // zero beyond the support: listed skin pairs add nothing
+    SphKernelEvalScaledV<KERNEL, double>(kc, ASM != SPH_AS_OFF ? cwc : 0.0, sqrt(r2), &f, &F);
     const double mj = mass[j];
-    const double gx = F * dx, gy = F * dy, gz = F * dz;
     if (FORM == SPH_MOMENTUM_CORRECTED) { // c_j = V_j / rho_i (rho_i applied after the loop)
       const double *Sj = tcor + 9 * j;
-      const double cx = vol[j] * gx, cy = vol[j] * gy, cz = vol[j] * gz;
+      const double vf = vol[j] * F;
+      const double cx = vf * dx, cy = vf * dy, cz = vf * dz;
       gsx += cx, gsy += cy, gsz += cz;
       ax += Sj[0] * cx + Sj[1] * cy + Sj[2] * cz;
       ay += Sj[3] * cx + Sj[4] * cy + Sj[5] * cz;
       az += Sj[6] * cx + Sj[7] * cy + Sj[8] * cz;
     } else { // c_j = m_j
       const double *Tj = tsym + 6 * j;
-      const double cx = mj * gx, cy = mj * gy, cz = mj * gz;
+      const double mf = mj * F;
+      const double cx = mf * dx, cy = mf * dy, cz = mf * dz;
       gsx += cx, gsy += cy, gsz += cz;
       ax += Tj[SXX] * cx + Tj[SXY] * cy + Tj[SZX] * cz;
       ay += Tj[SXY] * cx + Tj[SYY] * cy + Tj[SYZ] * cz;
       az += Tj[SZX] * cx + Tj[SYZ] * cy + Tj[SZZ] * cz;
     }
     if (ASM != SPH_AS_OFF) {
-      const double f = W * inv_w_dp, f2 = f * f;
-      const double fn = mj * (ASM == SPH_AS_N4 ? f2 * f2 : pow(f, as_n));
+      const double f2 = f * f;
+      const double fn = mj * (ASM == SPH_AS_N4 ? f2 * f2 : pow(f, as_n)) * F;
       const double *Rj = asr + 6 * j;
-      const double cx = fn * gx, cy = fn * gy, cz = fn * gz;
+      const double cx = fn * dx, cy = fn * dy, cz = fn * dz;
       grx += cx, gry += cy, grz += cz;
       asx += Rj[SXX] * cx + Rj[SXY] * cy + Rj[SZX] * cz;
       asy += Rj[SXY] * cx + Rj[SYY] * cy + Rj[SYZ] * cz;
       asz += Rj[SZX] * cx + Rj[SYZ] * cy + Rj[SZZ] * cz;
     }
     // viscosity: vdx = min(v_ij . x_ij, 0) makes Pi = 0 for receding pairs;
-    // m_j Pi = m_j h vdx (-alpha cbar (r^2 + eta^2) + beta h vdx) / ((r^2 + eta^2)^2 rhobar)
+    // m_j Pi = m_j h vdx (-alpha cbar (r^2 + eta^2) + beta h vdx) / ((r^2 + eta^2)^2 rhobar);
+    // v_ij . gradW = F vdx where Pi != 0
     const double du = ui - v[3 * j], dv = vi - v[3 * j + 1], dw = wi - v[3 * j + 2];
     const double vdx0 = du * dx + dv * dy + dw * dz;
     const double vdx = vdx0 < 0.0 ? vdx0 : 0.0;
     const double den = r2 + eta2;
     const double mpi = 2.0 * mj * h * vdx * (-alpha * 0.5 * (ci + cs[j]) * den + beta * h * vdx) / (den * den * (rhoi + rho[j]));
-    pav += mpi * (du * gx + dv * gy + dw * gz);
-    avx -= mpi * gx, avy -= mpi * gy, avz -= mpi * gz;
+    const double mpf = mpi * F;
+    pav += mpf * vdx;
+    avx -= mpf * dx, avy -= mpf * dy, avz -= mpf * dz;
   }
   const double sums[SPH_MOM_SUMS] = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
   const double vel_i[3] = {ui, vi, wi};
