@@ -87,7 +87,18 @@ struct BondInterface {
   std::vector<BondHist> hist; // [nb]
   std::vector<double> F;      // [3 nb] force on each node at the last BondApply, N
   std::vector<double> u_work; // [3 n_total] scratch of BondApply: particle displacements x - x0
+  // The solver's step (bond_dist.cpp): the concrete motion at every node
+  // (u_c, v_c; this rank's partial sums) that the work increment of a step
+  // forms from the new x and v, which the bond forces of the next step need
+  // again; valid while motion_step is the coming step (-1: none).
+  std::vector<double> motion;   // [6 nb]
+  long long motion_step = -1;
 };
+
+// u_c, v_c (BondConcreteMotion's sums, in its order) of every node into uv[6 nb].
+void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv);
+// BondApply with the concrete motion uv[6 nb] (BondMotionAll, summed over ranks) given.
+void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res);
 
 // node[nb]: bar nodes to bond; tangent[3 nb]: bar axis at each (normalised
 // here); area[nb]: perimeter share x tributary length, m^2. Neighbours are

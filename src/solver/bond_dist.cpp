@@ -78,56 +78,58 @@ PetscErrorCode SolverBondRestencil(Solver *s)
   PetscCheck(s->mpi.size > 1 && (int)s->mpi.bond_wsum.size() == bi->nb, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "bond: stencils can only be rebuilt after SolverBondSetup on several ranks");
   LocalStencils(s, s->bodies[s->model->cage].fb, bi);
+  bi->motion_step = -1; // other stencils
   // The same weights as at setup: W(|x0_j - X0_a|) / (the global sum then).
   for (int a = 0; a < bi->nb; ++a)
     for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) bi->w[k] /= s->mpi.bond_wsum[a];
   PetscFunctionReturn(0);
 }
 
+// The concrete motion at the nodes is formed once per step: by the work
+// increment at the end of a step (x, v are then those of the next step's
+// forces) and kept for the next SolverBondApply (bond.motion), or here when
+// that did not run (first step, restart, particles changed). The same sums
+// either way, to the bit.
 PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
 {
   BondInterface *bi = &s->bond;
   FemBody &bar = s->bodies[s->model->cage].fb;
   SphParticles &P = s->P;
   PetscFunctionBeginUser;
-  if (s->mpi.size == 1) {
-    PetscCall(BondApply(bi, P, bar, res));
-    PetscFunctionReturn(0);
-  }
-  std::memset(res, 0, sizeof(*res));
   const int nb = bi->nb;
-  // Concrete displacement and velocity at each node: partial sums here, the total over ranks.
-  std::vector<double> uv(6 * (size_t)nb);
-  for (int a = 0; a < nb; ++a) {
-    const int j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
-    BondConcreteMotion(nn, bi->nbr.data() + j0, bi->w.data() + j0, P.x, P.x0, P.v, &uv[6 * (size_t)a], &uv[6 * (size_t)a + 3]);
+  std::vector<double> &uv = bi->motion;
+  if (bi->motion_step != s->step || uv.size() != 6 * (size_t)nb) {
+    uv.resize(6 * (size_t)nb);
+    BondMotionAll(*bi, P, uv.data()); // MPI: partial sums over this rank's stencil entries
   }
-  const double t0 = Wall();
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, uv.data(), (int)uv.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
-  s->mpi.t_bond_reduce += Wall() - t0;
-  // The node forces are the same on every rank (bar.f is already summed over
-  // ranks: SolverReduceBodyForces ran before); particles get theirs here.
-  for (int a = 0; a < nb; ++a) BondApplyNode(bi, a, &uv[6 * (size_t)a], &uv[6 * (size_t)a + 3], P, bar, res);
+  bi->motion_step = -1;
+  if (s->mpi.size > 1) {
+    const double t0 = Wall();
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, uv.data(), (int)uv.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+    s->mpi.t_bond_reduce += Wall() - t0;
+  }
+  // MPI: the node forces are the same on every rank (bar.f is already summed
+  // over ranks: SolverReduceBodyForces ran before); particles get theirs here.
+  BondApplyMotion(bi, uv.data(), P, bar, res);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SolverBondWorkIncrement(Solver *s, double dt, double *dW)
 {
-  const BondInterface &bi = s->bond;
+  BondInterface &bi = s->bond;
   const FemBody &bar = s->bodies[s->model->cage].fb;
   PetscFunctionBeginUser;
-  if (s->mpi.size == 1) {
-    PetscCall(BondWorkIncrement(bi, s->P, bar, dt, dW));
-    PetscFunctionReturn(0);
-  }
-  // dt sum_a F_a . (v_a - sum_j w_aj v_j): the node part once (rank 0), the
-  // particle part over each rank's own stencil entries.
+  // dt sum_a F_a . (v_a - sum_j w_aj v_j); MPI: the node part once (rank 0),
+  // the particle part over each rank's own stencil entries.
+  bi.motion.resize(6 * (size_t)bi.nb);
+  BondMotionAll(bi, s->P, bi.motion.data());
+  bi.motion_step = s->step + 1; // for the next step's SolverBondApply
+  const double share = s->mpi.size > 1 ? s->mpi.body_share : 1.0;
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {
-    const int n = bi.node[a], j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    double u_c[3], v_c[3];
-    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], s->P.x, s->P.x0, s->P.v, u_c, v_c);
-    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (s->mpi.body_share * bar.v[3 * n + d] - v_c[d]);
+    const int n = bi.node[a];
+    const double *v_c = &bi.motion[6 * (size_t)a + 3];
+    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (share * bar.v[3 * n + d] - v_c[d]);
   }
   *dW = wsum * dt;
   PetscFunctionReturn(0);
