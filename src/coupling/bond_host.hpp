@@ -93,6 +93,7 @@ struct BondInterface {
   // again; valid while motion_step is the coming step (-1: none).
   std::vector<double> motion;   // [6 nb]
   long long motion_step = -1;
+  bool motion_summed = false;   // MPI: motion is already summed over ranks (sent with the body forces)
 };
 
 // u_c, v_c (BondConcreteMotion's sums, in its order) of every node into uv[6 nb].

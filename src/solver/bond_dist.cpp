@@ -78,7 +78,7 @@ PetscErrorCode SolverBondRestencil(Solver *s)
   PetscCheck(s->mpi.size > 1 && (int)s->mpi.bond_wsum.size() == bi->nb, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "bond: stencils can only be rebuilt after SolverBondSetup on several ranks");
   LocalStencils(s, s->bodies[s->model->cage].fb, bi);
-  bi->motion_step = -1; // other stencils
+  bi->motion_step = -1, bi->motion_summed = false; // other stencils
   // The same weights as at setup: W(|x0_j - X0_a|) / (the global sum then).
   for (int a = 0; a < bi->nb; ++a)
     for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) bi->w[k] /= s->mpi.bond_wsum[a];
@@ -98,12 +98,14 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   PetscFunctionBeginUser;
   const int nb = bi->nb;
   std::vector<double> &uv = bi->motion;
+  bool summed = bi->motion_summed; // MPI: summed with the body forces (SolverReduceBodyForces)
   if (bi->motion_step != s->step || uv.size() != 6 * (size_t)nb) {
     uv.resize(6 * (size_t)nb);
     BondMotionAll(*bi, P, uv.data()); // MPI: partial sums over this rank's stencil entries
+    summed = false;
   }
-  bi->motion_step = -1;
-  if (s->mpi.size > 1) {
+  bi->motion_step = -1, bi->motion_summed = false;
+  if (s->mpi.size > 1 && !summed) {
     const double t0 = Wall();
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, uv.data(), (int)uv.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
     s->mpi.t_bond_reduce += Wall() - t0;
@@ -123,7 +125,7 @@ PetscErrorCode SolverBondWorkIncrement(Solver *s, double dt, double *dW)
   // the particle part over each rank's own stencil entries.
   bi.motion.resize(6 * (size_t)bi.nb);
   BondMotionAll(bi, s->P, bi.motion.data());
-  bi.motion_step = s->step + 1; // for the next step's SolverBondApply
+  bi.motion_step = s->step + 1, bi.motion_summed = false; // for the next step's SolverBondApply
   const double share = s->mpi.size > 1 ? s->mpi.body_share : 1.0;
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {

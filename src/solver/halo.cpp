@@ -304,7 +304,7 @@ PetscErrorCode SolverParticlesChanged(Solver *s)
   SolverMarkMidspan(s);
   SectionRecorderMarkParticles(s);
   for (ContactInterface &ci : s->contacts) PetscCall(ContactInvalidate(&ci));
-  s->bond.motion_step = -1; // the kept concrete motion at the bar nodes is for the old numbering
+  s->bond.motion_step = -1, s->bond.motion_summed = false; // the kept concrete motion at the bar nodes is for the old numbering
   if (s->has_bond && s->mpi.size > 1) PetscCall(SolverBondRestencil(s)); // one rank: the set never changes
   // The ghost set and the lists refer to the old numbering.
   s->mpi.send[0].clear(), s->mpi.send[1].clear();

@@ -31,11 +31,21 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
     buf.insert(buf.end(), b.f.begin(), b.f.end());
     buf.insert(buf.end(), b.interface_force, b.interface_force + 3);
   }
+  // The bond's concrete motion at the bar nodes, when the last work
+  // increment left it for this step (bond_dist.cpp), goes in the same message:
+  // one allreduce a step instead of two.
+  BondInterface &bi = s->bond;
+  const bool motion = s->has_bond && bi.motion_step == s->step && bi.motion.size() == 6 * (size_t)bi.nb;
+  if (motion) buf.insert(buf.end(), bi.motion.begin(), bi.motion.end());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, m.comm));
   size_t k = 0;
   for (BodyState &b : s->bodies) {
     for (double &f : b.f) f = buf[k++];
     for (int d = 0; d < 3; ++d) b.interface_force[d] = buf[k++];
+  }
+  if (motion) {
+    for (double &u : bi.motion) u = buf[k++];
+    bi.motion_summed = true;
   }
   m.t_body_reduce += Wall() - t0;
   PetscFunctionReturn(0);
