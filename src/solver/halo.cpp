@@ -46,17 +46,8 @@ PetscErrorCode ExchangeGhostFields(Solver *s, const std::vector<SolverParticleAr
 {
   SolverMpi &m = s->mpi;
   const int stride = Stride(f);
-  const int nbr[2] = {m.left, m.right};
-  MPI_Request req[4];
-  int nreq = 0;
   PetscFunctionBeginUser;
   const double t0 = Wall();
-  for (int side = 0; side < 2; ++side) {
-    std::vector<double> &rb = m.rbuf[side];
-    rb.resize((size_t)m.nrecv[side] * stride);
-    if (nbr[side] >= 0 && m.nrecv[side] > 0)
-      PetscCallMPI(MPI_Irecv(rb.data(), (int)rb.size(), MPI_DOUBLE, nbr[side], 100 + (1 - side), m.comm, &req[nreq++]));
-  }
   for (int side = 0; side < 2; ++side) {
     std::vector<double> &sb = m.sbuf[side];
     sb.resize(m.send[side].size() * stride);
@@ -64,9 +55,8 @@ PetscErrorCode ExchangeGhostFields(Solver *s, const std::vector<SolverParticleAr
     for (int i : m.send[side])
       for (const SolverParticleArray &a : f)
         for (int c = 0; c < a.bs; ++c) sb[k++] = (*a.a)[(size_t)a.bs * i + c];
-    if (nbr[side] >= 0 && !sb.empty()) PetscCallMPI(MPI_Isend(sb.data(), (int)sb.size(), MPI_DOUBLE, nbr[side], 100 + side, m.comm, &req[nreq++]));
   }
-  PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
+  PetscCall(SolverHaloSendRecv(&m, stride));
   int g = s->np;
   for (int side = 0; side < 2; ++side) {
     size_t k = 0;
@@ -78,8 +68,32 @@ PetscErrorCode ExchangeGhostFields(Solver *s, const std::vector<SolverParticleAr
   PetscFunctionReturn(0);
 }
 
-// New ghost set: owned particles within the ghost width of each neighbour's slab.
-PetscErrorCode BuildGhosts(Solver *s)
+} // namespace
+
+PetscErrorCode SolverHaloSendRecv(SolverMpi *mp, int stride)
+{
+  SolverMpi &m = *mp;
+  const int nbr[2] = {m.left, m.right};
+  MPI_Request req[4];
+  int nreq = 0;
+  PetscFunctionBeginUser;
+  for (int side = 0; side < 2; ++side) {
+    PetscCheck(m.sbuf[side].size() == m.send[side].size() * stride, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "halo: send buffer %d holds %zu doubles, expected %zu x %d", side, m.sbuf[side].size(), m.send[side].size(), stride);
+    std::vector<double> &rb = m.rbuf[side];
+    rb.resize((size_t)m.nrecv[side] * stride);
+    if (nbr[side] >= 0 && m.nrecv[side] > 0)
+      PetscCallMPI(MPI_Irecv(rb.data(), (int)rb.size(), MPI_DOUBLE, nbr[side], 100 + (1 - side), m.comm, &req[nreq++]));
+  }
+  for (int side = 0; side < 2; ++side) {
+    std::vector<double> &sb = m.sbuf[side];
+    if (nbr[side] >= 0 && !sb.empty()) PetscCallMPI(MPI_Isend(sb.data(), (int)sb.size(), MPI_DOUBLE, nbr[side], 100 + side, m.comm, &req[nreq++]));
+  }
+  PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SolverBuildGhostSet(Solver *s)
 {
   SolverMpi &m = s->mpi;
   const int nbr[2] = {m.left, m.right};
@@ -100,8 +114,36 @@ PetscErrorCode BuildGhosts(Solver *s)
   PetscCallMPI(MPI_Sendrecv(&nsend[1], 1, MPI_INT, nbr[1] >= 0 ? nbr[1] : MPI_PROC_NULL, 12, &m.nrecv[0], 1, MPI_INT,
                             nbr[0] >= 0 ? nbr[0] : MPI_PROC_NULL, 12, m.comm, MPI_STATUS_IGNORE));
   SolverResizeParticles(s, m.nrecv[0] + m.nrecv[1]);
-  PetscCall(ExchangeGhostFields(s, RatesFields(s)));
   m.n_ghost_builds++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated)
+{
+  SolverMpi &m = s->mpi;
+  PetscFunctionBeginUser;
+  // Particles outside their slab are still handled correctly until now (the
+  // ghost layer covers the drift); at a rebuild they move to their owner.
+  int out = 0;
+  for (int i = 0; i < s->np; ++i) {
+    const double xi = s->x[3 * (size_t)i];
+    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++out;
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_INT, MPI_SUM, m.comm));
+  if (out > 0) PetscCall(SolverMigrate(s));
+  if (migrated) *migrated = out > 0;
+  PetscFunctionReturn(0);
+}
+
+namespace
+{
+// New ghost set (owned particles within the ghost width of each neighbour's
+// slab) and the ghosts' rates fields.
+PetscErrorCode BuildGhosts(Solver *s)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SolverBuildGhostSet(s));
+  PetscCall(ExchangeGhostFields(s, RatesFields(s)));
   PetscFunctionReturn(0);
 }
 
@@ -188,15 +230,7 @@ PetscErrorCode SolverNeighbors(Solver *s)
   int rebuild = NeighborListNeedsRebuild(s->nl, P.n_owned, P.n_total, P.x) ? 1 : 0;
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &rebuild, 1, MPI_INT, MPI_LOR, m.comm));
   if (!rebuild) PetscFunctionReturn(0);
-  // Particles outside their slab are still handled correctly until now (the
-  // ghost layer covers the drift); at a rebuild they move to their owner.
-  int out = 0;
-  for (int i = 0; i < s->np; ++i) {
-    const double xi = s->x[3 * (size_t)i];
-    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++out;
-  }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_INT, MPI_SUM, m.comm));
-  if (out > 0) PetscCall(SolverMigrate(s));
+  PetscCall(SolverMigrateIfNeeded(s, nullptr));
   PetscCall(BuildGhosts(s));
   PetscCall(NeighborListBuild(&s->nl, P.n_owned, P.n_total, P.x, 2.0 * s->sph.h, skin));
   PetscFunctionReturn(0);

@@ -22,8 +22,15 @@
 // local contact pairs; the replicated body terms counted on rank 0 only, by
 // SolverMpi::body_share); SolverEnergiesGlobal sums them.
 //
-// GPU: one device per rank, SolverMpiDeviceIndex (the rank within its node
-// modulo the device count); the ghost exchange goes through the host arrays.
+// GPU (-backend cuda): one device per rank, SolverMpiDeviceIndex (the rank
+// within its node modulo the device count). The backend runs the same calls
+// around its device arrays (backend/cuda_backend.cpp): the ghosts' fields
+// are packed on the device and exchanged through host buffers
+// (SolverHaloSendRecv); the rebuild test is reduced over ranks; at a rebuild
+// the positions (and, when a particle left its slab, the whole state) come
+// back for SolverMigrateIfNeeded and SolverBuildGhostSet; the node forces of
+// the contact bodies and the bond's concrete motion are summed over ranks in
+// the middle of the step.
 #pragma once
 
 #include <petscsys.h>
@@ -80,6 +87,19 @@ void SolverResizeParticles(Solver *s, int n_ghost);
 PetscErrorCode SolverNeighbors(Solver *s);
 // Ghost refresh before the momentum pass.
 PetscErrorCode SolverHaloMomentum(Solver *s);
+// Pieces of SolverNeighbors that the CUDA backend (one GPU per rank) runs
+// around its device arrays:
+// m.sbuf[side] (send[side].size() x stride doubles, filled by the caller) go
+// to the left / right neighbour; m.rbuf[side] (nrecv[side] x stride) receive
+// theirs (the ghosts' slots from the left come first).
+PetscErrorCode SolverHaloSendRecv(SolverMpi *m, int stride);
+// New ghost set from the owned positions s->x: send lists, receive counts,
+// every per-particle array resized to np + ghosts (the ghost slots are not
+// filled: the caller refreshes them).
+PetscErrorCode SolverBuildGhostSet(Solver *s);
+// SolverMigrate when any rank holds a particle outside its slab (collective);
+// *migrated (may be null) tells whether it ran.
+PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated);
 // Moves the particles that left their slab to the neighbour that owns them
 // (full state), then SolverParticlesChanged. Called by SolverNeighbors.
 PetscErrorCode SolverMigrate(Solver *s);

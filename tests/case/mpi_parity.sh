@@ -15,29 +15,8 @@ run() { # name ranks args...
   local name=$1 n=$2; shift 2
   mpiexec -n "$n" "$bin/rcimpact" "$@" -output_dir "$tmp/$name" > "$tmp/$name.log" 2>&1 || { cat "$tmp/$name.log"; exit 1; }
 }
-compare() { # a b
-  "$py" - "$tmp/$1/history.csv" "$tmp/$2/history.csv" "$tmp/$1/run.json" "$tmp/$2/run.json" <<'PY'
-import csv, json, sys
-a = list(csv.reader(open(sys.argv[1]))); b = list(csv.reader(open(sys.argv[2])))
-ja, jb = json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
-assert a[0] == b[0], "different columns"
-assert len(a) == len(b) and len(a) > 50, f"rows {len(a)} vs {len(b)}"
-na, nb = ja["model"]["concrete"]["particles"], jb["model"]["concrete"]["particles"]
-assert na == nb, f"particles {na} vs {nb}"
-assert ja["particle_steps"] == jb["particle_steps"], "particle-steps differ (particle count not conserved)"
-cols = list(zip(*[[float(v) for v in r] for r in a[1:]])), list(zip(*[[float(v) for v in r] for r in b[1:]]))
-worst, name = 0.0, ""
-# Energies are measured against the system's energy (a column that is still
-# tiny, such as the artificial-stress work in the first steps of contact, would
-# otherwise compare its round-off with itself).
-e_total = max(abs(float(r[a[0].index("total_energy_J")])) for r in a[1:])
-for k, (ca, cb) in enumerate(zip(*cols)):
-    scale = max(max(abs(v) for v in ca), e_total if a[0][k].endswith("_J") else 0.0, 1e-300)
-    d = max(abs(x - y) for x, y in zip(ca, cb)) / scale
-    if d > worst: worst, name = d, a[0][k]
-print(f"  {len(a) - 1} rows, {na} particles, {ja['mpi_ranks']} vs {jb['mpi_ranks']} ranks: largest relative difference {worst:.2e} ({name})")
-assert worst <= 1e-8, f"histories differ by {worst:.3e} in {name}"
-PY
+compare() { # a b (tests/case/compare_histories.py: within 1e-8, particle count conserved)
+  "$py" tests/case/compare_histories.py "$tmp/$1" "$tmp/$2" 1e-8
 }
 echo "mpi_parity: elastic"
 run e1 1 "${base[@]}" -max_steps 500
