@@ -44,6 +44,9 @@ struct CudaBackend {
   // A rebuild found due at a sync waits for the next step, so that the
   // scratch of the last step (which the build reuses) stays readable.
   bool rebuild_pending = false, pause_pending = false;
+  // several MPI ranks (halo.hpp): the step in two parts around the exchanges
+  bool mpi = false;
+  std::vector<double> mid; // mid-step partial sums (contact node forces, bond motion), summed over ranks
 };
 
 CudaBackend *Get(const Solver *s) { return static_cast<CudaBackend *>(s->cuda); }
@@ -172,6 +175,56 @@ void CopyScalars(Solver *s, const CudaScalars &sc)
     for (int d = 0; d < 3; ++d) s->bodies[b].interface_force[d] = sc.interface_force[b][d];
 }
 
+void AddTimings(CudaBackend *cb, const std::vector<double> &ms, const std::vector<const char *> &names, long long steps)
+{
+  if (cb->phase_ms.size() != ms.size()) cb->phase_ms.assign(ms.size(), 0.0), cb->phase_names = names;
+  for (size_t k = 0; k < ms.size(); ++k) cb->phase_ms[k] += ms[k];
+  cb->timed_steps += steps;
+}
+
+// Several ranks: a failed device step stops every rank (the others would
+// wait for it in the next exchange); `failed` is the maximum over ranks.
+PetscErrorCode FailureMpi(Solver *s)
+{
+  CudaBackend *cb = Get(s);
+  PetscFunctionBeginUser;
+  if (cb->sc.frozen) PetscCall(ReportFailure(s, cb->sc));
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "step %lld, t = %.6e s: the CUDA step failed on another rank", s->step, s->t);
+}
+
+// SyncScalars with several ranks: every step has run already (StepMpi
+// resolves pauses before each step); the interface forces are summed over
+// ranks (the replicated bond term is counted on rank 0 only). Collective.
+PetscErrorCode SyncScalarsMpi(Solver *s)
+{
+  CudaBackend *cb = Get(s);
+  PetscFunctionBeginUser;
+  RC_DEVCALL(cb, CudaDevSync(cb->dev, &cb->sc));
+  cb->n_syncs++;
+  int failed = cb->sc.frozen;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, s->mpi.comm));
+  if (failed) PetscCall(FailureMpi(s));
+  PetscCheck(cb->sc.step == s->step, PETSC_COMM_SELF, PETSC_ERR_PLIB, "CUDA backend: device at step %lld, host at step %lld", cb->sc.step,
+             s->step);
+  cb->sc_valid = true;
+  cb->t_loop1 = Wall();
+  cb->step1 = cb->sc.step;
+  CopyScalars(s, cb->sc);
+  std::vector<double> f;
+  for (const BodyState &b : s->bodies) f.insert(f.end(), b.interface_force, b.interface_force + 3);
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, f.data(), (int)f.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  for (size_t b = 0; b < s->bodies.size(); ++b)
+    for (int d = 0; d < 3; ++d) s->bodies[b].interface_force[d] = f[3 * b + d];
+  if (cb->timing) {
+    std::vector<const char *> names;
+    std::vector<double> ms;
+    long long steps;
+    RC_DEVCALL(cb, CudaDevTimings(cb->dev, &names, &ms, &steps));
+    AddTimings(cb, ms, names, steps);
+  }
+  PetscFunctionReturn(0);
+}
+
 // Waits for the device; a failed step becomes the host's error; steps held
 // by a pause are rebuilt for and run again, so that the device has done
 // every step the host counted.
@@ -179,6 +232,10 @@ PetscErrorCode SyncScalars(Solver *s)
 {
   CudaBackend *cb = Get(s);
   PetscFunctionBeginUser;
+  if (cb->mpi) {
+    PetscCall(SyncScalarsMpi(s));
+    PetscFunctionReturn(0);
+  }
   RC_DEVCALL(cb, CudaDevSync(cb->dev, &cb->sc));
   cb->n_syncs++;
   for (;;) {
@@ -212,9 +269,7 @@ PetscErrorCode SyncScalars(Solver *s)
     std::vector<double> ms;
     long long steps;
     RC_DEVCALL(cb, CudaDevTimings(cb->dev, &names, &ms, &steps));
-    if (cb->phase_ms.size() != ms.size()) cb->phase_ms.assign(ms.size(), 0.0), cb->phase_names = names;
-    for (size_t k = 0; k < ms.size(); ++k) cb->phase_ms[k] += ms[k];
-    cb->timed_steps += steps;
+    AddTimings(cb, ms, names, steps);
   }
   PetscFunctionReturn(0);
 }
@@ -228,6 +283,8 @@ PetscErrorCode RebuildIfDue(Solver *s)
   CudaBackend *cb = Get(s);
   const CudaScalars &sc = cb->sc;
   PetscFunctionBeginUser;
+  // several ranks rebuild at the step they must (StepMpi), all together
+  if (cb->mpi) PetscFunctionReturn(0);
   // maxima of a step before the last build measure from the old build positions
   if (cb->sc.step <= cb->built_at_step) PetscFunctionReturn(0);
   const double horizon = 4.0 * (cb->sync_interval + 1) * s->dt;
@@ -239,6 +296,107 @@ PetscErrorCode RebuildIfDue(Solver *s)
     due = dp + dn + horizon * (vp + vn) >= s->contacts[k].par.margin;
   }
   if (due) cb->rebuild_pending = true;
+  PetscFunctionReturn(0);
+}
+// ---- several MPI ranks, one GPU each (halo.hpp): the host step's exchanges
+// around the device arrays
+
+// Ghosts' fields of the given kind from the neighbours (SolverNeighbors'
+// and SolverHaloMomentum's exchanges): packed on the device, exchanged
+// through the host buffers of SolverMpi, written into the ghost slots.
+PetscErrorCode HaloRefresh(Solver *s, int kind)
+{
+  CudaBackend *cb = Get(s);
+  SolverMpi &m = s->mpi;
+  PetscFunctionBeginUser;
+  const double t0 = Wall();
+  const int stride = CudaDevHaloStride(cb->dev, kind);
+  for (int side = 0; side < 2; ++side) m.sbuf[side].resize(m.send[side].size() * stride);
+  RC_DEVCALL(cb, CudaDevHaloPack(cb->dev, kind, m.sbuf[0].data(), m.sbuf[1].data()));
+  PetscCall(SolverHaloSendRecv(&m, stride));
+  RC_DEVCALL(cb, CudaDevHaloUnpack(cb->dev, kind, m.rbuf[0].data(), m.rbuf[1].data()));
+  m.t_halo += Wall() - t0;
+  PetscFunctionReturn(0);
+}
+
+// The rebuild of SolverNeighbors (collective): the owned positions come back
+// (all of the state when some particle left its slab: SolverMigrate moves
+// it on the host, and it goes up again), a new ghost set, the ghosts'
+// fields, the device lists and the contact candidates. initial: the host
+// arrays are current (set-up), nothing to bring back.
+PetscErrorCode RebuildMpi(Solver *s, bool initial)
+{
+  CudaBackend *cb = Get(s);
+  SolverMpi &m = s->mpi;
+  PetscFunctionBeginUser;
+  const double t0 = Wall();
+  // positions for the slab test, the ghost selection and the contact search
+  if (!initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_X | CUDA_DL_BODIES));
+  int out = 0;
+  for (int i = 0; i < s->np; ++i) {
+    const double xi = s->x[3 * (size_t)i];
+    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++out;
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_INT, MPI_SUM, m.comm));
+  // SolverMigrate carries (and may reorder) every rank's state arrays
+  if (out > 0 && !initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_PARTICLES));
+  bool migrated = false;
+  PetscCall(SolverMigrateIfNeeded(s, &migrated));
+  PetscCall(SolverBuildGhostSet(s)); // host arrays: np owned + ghosts
+  CudaParticleSet ps;
+  ps.n_owned = s->np, ps.n_total = s->P.n_total, ps.P = s->P;
+  ps.upload_state = migrated;
+  ps.send[0] = &m.send[0], ps.send[1] = &m.send[1];
+  ps.nrecv[0] = m.nrecv[0], ps.nrecv[1] = m.nrecv[1];
+  if (migrated) {
+    ps.midspan = s->midspan_particles;
+    if (s->sections.on && s->sections.set.method == SECTION_METHOD_STRESS) ps.section_particles = s->sections.particles;
+    if (s->has_bond) ps.bond_nbr_start = s->bond.nbr_start.data(), ps.bond_nbr = s->bond.nbr.data(), ps.bond_w = s->bond.w.data();
+  }
+  RC_DEVCALL(cb, CudaDevSetParticles(cb->dev, ps));
+  PetscCall(HaloRefresh(s, CUDA_HALO_RATES));
+  cb->t_rebuild += Wall() - t0;
+  PetscCall(Rebuild(s, false)); // the host positions are current (downloaded, or migrated and uploaded)
+  RC_DEVCALL(cb, CudaDevClearPause(cb->dev));
+  PetscFunctionReturn(0);
+}
+
+// One step on several ranks, in SolverStep's order of exchanges: ghosts'
+// rates fields (or the rebuild, when some rank's lists went stale or a
+// contact list needs renewing: all ranks rebuild together, so that the lists'
+// build positions stay those of the ghosts' owners), part 1 of the device
+// step, the node contact forces and the bond's concrete motion summed over
+// ranks with the ghosts' momentum fields, part 2.
+PetscErrorCode StepMpi(Solver *s)
+{
+  CudaBackend *cb = Get(s);
+  SolverMpi &m = s->mpi;
+  PetscFunctionBeginUser;
+  if (s->dt != cb->dt_uploaded) {
+    RC_DEVCALL(cb, CudaDevSetDt(cb->dev, s->dt));
+    cb->dt_uploaded = s->dt;
+  }
+  // the last step's flags: failure, and the pause that asks for new lists
+  RC_DEVCALL(cb, CudaDevSync(cb->dev, &cb->sc));
+  int flag[2] = {cb->sc.frozen, cb->sc.paused};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, flag, 2, MPI_INT, MPI_MAX, m.comm));
+  if (flag[0]) PetscCall(FailureMpi(s));
+  PetscCheck(cb->sc.step == s->step, PETSC_COMM_SELF, PETSC_ERR_PLIB, "CUDA backend: device at step %lld, host at step %lld", cb->sc.step,
+             s->step);
+  if (flag[1]) {
+    cb->n_pauses += cb->sc.paused ? 1 : 0;
+    PetscCall(RebuildMpi(s, false));
+  } else {
+    PetscCall(HaloRefresh(s, CUDA_HALO_RATES));
+  }
+  RC_DEVCALL(cb, CudaDevStepPart1(cb->dev, &cb->mid));
+  {
+    const double t0 = Wall();
+    if (!cb->mid.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, cb->mid.data(), (int)cb->mid.size(), MPI_DOUBLE, MPI_SUM, m.comm));
+    m.t_body_reduce += Wall() - t0;
+  }
+  PetscCall(HaloRefresh(s, CUDA_HALO_MOMENTUM));
+  RC_DEVCALL(cb, CudaDevStepPart2(cb->dev, cb->mid));
   PetscFunctionReturn(0);
 }
 } // namespace
@@ -259,11 +417,13 @@ PetscErrorCode CudaBackendSetup(Solver *s)
   PetscFunctionBeginUser;
   PetscCheck(!s->cuda, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "CUDA backend: already set up");
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
-  PetscCheck(size == 1, PETSC_COMM_WORLD, PETSC_ERR_SUP, "-backend cuda runs on one MPI rank (got %d ranks)", (int)size);
   CudaBackend *cb = new CudaBackend();
   s->cuda = cb;
+  cb->mpi = size > 1; // one GPU per rank (halo.hpp)
+  PetscBool device_set = PETSC_FALSE;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "CUDA backend", "rcimpact");
-  PetscCall(PetscOptionsInt("-cuda_device", "CUDA device to run on", "", cb->device, &cb->device, nullptr));
+  PetscCall(PetscOptionsInt("-cuda_device", "CUDA device to run on (default: the rank within its host modulo the device count)", "", cb->device,
+                            &cb->device, &device_set));
   PetscCall(PetscOptionsInt("-cuda_sync_interval", "Steps between checks of the device status and list rebuilds", "", cb->sync_interval,
                             &cb->sync_interval, nullptr));
   PetscCall(PetscOptionsBool("-cuda_graph", "Launch each step as one CUDA graph", "", cb->graph, &cb->graph, nullptr));
@@ -277,6 +437,7 @@ PetscErrorCode CudaBackendSetup(Solver *s)
   char err[512] = {0};
   CudaDevCount(&ndev, err, sizeof(err));
   PetscCheck(ndev > 0, PETSC_COMM_WORLD, PETSC_ERR_SUP, "-backend cuda: no CUDA device available%s%s", err[0] ? ": " : "", err);
+  if (!device_set) cb->device = SolverMpiDeviceIndex(s->mpi, ndev); // 0 on one rank
   PetscCheck(cb->device >= 0 && cb->device < ndev, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
              "-cuda_device %" PetscInt_FMT ": expected 0..%d", cb->device, ndev - 1);
   PetscCheck(s->P.n_owned == s->P.n_total, PETSC_COMM_SELF, PETSC_ERR_SUP, "-backend cuda: ghost particles are not supported");
@@ -322,10 +483,13 @@ PetscErrorCode CudaBackendSetup(Solver *s)
   in.t = s->t, in.dt = s->dt, in.dt_prev = s->dt_prev, in.step = s->step;
   in.internal = s->e.internal, in.hourglass = s->e.hourglass, in.av = s->e.av, in.as = s->e.as;
   in.contact = s->e.contact, in.bond = s->e.bond, in.external = s->e.external;
+  su.mpi = cb->mpi;
+  su.body_share = s->mpi.body_share; // 1 on one rank
 
   if (CudaDevCreate(su, &cb->dev, err, sizeof(err))) SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_LIB, "-backend cuda: %s", err);
   cb->dt_uploaded = s->dt;
-  PetscCall(Rebuild(s, false)); // host arrays are current here
+  if (cb->mpi) PetscCall(RebuildMpi(s, true)); // ghosts (and a migration after a restart), lists
+  else PetscCall(Rebuild(s, false));           // host arrays are current here
   {
     char name[256];
     size_t bytes, peak, total;
@@ -343,6 +507,15 @@ PetscErrorCode CudaBackendStep(Solver *s)
   CudaBackend *cb = Get(s);
   PetscFunctionBeginUser;
   PetscCheck(cb, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "CUDA backend: CudaBackendSetup was not called");
+  if (cb->mpi) {
+    PetscCall(StepMpi(s));
+    s->t += s->dt;
+    s->dt_prev = s->dt;
+    s->step++;
+    s->particle_steps += s->P.n_owned;
+    cb->sc_valid = false;
+    PetscFunctionReturn(0);
+  }
   if (cb->rebuild_pending) {
     PetscCall(Rebuild(s, true));
     if (cb->pause_pending) RC_DEVCALL(cb, CudaDevClearPause(cb->dev));
@@ -446,7 +619,7 @@ PetscErrorCode CudaBackendDescribeJson(const Solver *s, JsonWriter &w)
   w.Integer("pauses", cb->n_pauses);
   w.Integer("syncs", cb->n_syncs);
   w.Integer("sync_interval", cb->sync_interval);
-  w.Bool("graph", cb->graph && !cb->timing && !cb->debug);
+  w.Bool("graph", cb->graph && !cb->timing && !cb->debug && !cb->mpi); // several ranks: no graph
   w.Number("rebuild_wall_s", cb->t_rebuild);
   w.Number("contact_search_host_wall_s", cb->t_contact_host);
   {

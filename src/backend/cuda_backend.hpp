@@ -14,12 +14,19 @@
 //                                  reports a failure of the steps since the last call
 //   CudaBackendReport(s)           at the end: per-phase times (-cuda_timing) and rebuilds
 //   CudaBackendDestroy(s)          in SolverDestroy
+// On several MPI ranks (one GPU each) the step follows SolverStep's exchanges
+// (solver/halo.hpp): each CudaBackendStep refreshes the ghosts through host
+// buffers, rebuilds with all ranks when any rank's lists are stale
+// (migration and ghost set on the host), and sums the contact bodies' node
+// forces and the bond's concrete motion over ranks between the two parts of
+// the device step; CudaBackendDownload also sums the interface forces, and
+// is collective there.
 // SolverStableDt takes the particle limit from CudaBackendSphStableDt and
 // SolverKineticEnergy the concrete part from CudaBackendConcreteKineticEnergy
 // while the backend runs; run.json gets CudaBackendDescribeJson.
 //
 // Options (read by CudaBackendSetup):
-//   -cuda_device N          GPU to use (default: the first)
+//   -cuda_device N          GPU to use (default: the rank within its host modulo the device count; 0 on one rank)
 //   -cuda_sync_interval N   steps between checks of the device status and of
 //                           the list rebuilds (default 10)
 //   -cuda_graph             launch each step as one CUDA graph (default true)

@@ -179,8 +179,8 @@ struct CudaDev {
   size_t bytes = 0, peak = 0;
   std::vector<std::pair<void *, size_t>> allocs;
 
-  // particles
-  int np = 0;
+  // particles: [0, np) owned, [np, n_total) ghosts (several ranks); arrays hold cap
+  int np = 0, n_total = 0, cap = 0;
   double *x = nullptr, *v = nullptr, *x0 = nullptr, *mass = nullptr, *rho = nullptr, *stress = nullptr, *hist = nullptr,
          *damage = nullptr, *failed = nullptr, *cs = nullptr;
   double *xb = nullptr; // positions at the last list build
@@ -197,6 +197,17 @@ struct CudaDev {
   double *work = nullptr;  // [n] stress work of the regional energy recorder's interval (null while it is off)
   int *sec_idx = nullptr;  // [nsec] section recorder's particles (gathered into bufA by a CUDA_DL_SECTIONS download)
   int nsec = 0;
+
+  // several ranks: halo lists (send[0] then send[1]) and buffers, mid-step sums
+  bool mpi = false;
+  double body_share = 1.0;
+  int nsend[2] = {0, 0}, nrecv[2] = {0, 0};
+  int *halo_idx = nullptr;
+  double *halo_sbuf = nullptr, *halo_rbuf = nullptr;
+  int cap_halo_idx = 0, cap_halo_sbuf = 0, cap_halo_rbuf = 0;
+  double *mid = nullptr;        // [3 nn of each contact body, then 6 nb]
+  std::vector<int> mid_cf0;     // first node slot of each contact interface in mid
+  int mid_uv0 = 0, mid_n = 0;   // offset of the bond block, doubles in all
 
   // neighbour lists
   int *nl_offsets = nullptr, *nl_indices = nullptr;
@@ -233,6 +244,7 @@ struct CudaDev {
   // kernel grid sizes and partial offsets, set when the step is planned
   struct Plan {
     int g_p256, g_mom, g_stress, g_int;
+    int g_p256t; // every particle, ghosts included (the prepasses)
     int off_pw, off_av, off_as, off_ke, off_wgp;
     std::vector<int> g_contact, off_cf, off_cp, off_cw, off_cw_blocks;
     int g_cwork;              // blocks of the contact work launch (all interfaces), also of the fused contact launch

@@ -114,6 +114,12 @@ struct CudaSetup {
   // Regional energy recorder: P.work (host) and the bodies' fb.work, where not
   // null, have device accumulators that the stress kernels add to.
   CudaScalars init; // t, dt, dt_prev, step and energies to start from
+  // Several MPI ranks (halo.hpp): the step runs in two parts around the host's
+  // exchanges (no graph); the replicated bodies' energy terms and the bond's
+  // node part of the work and interface force are counted with body_share
+  // (1 on rank 0, 0 elsewhere) so that the sums over ranks count them once.
+  bool mpi = false;
+  double body_share = 1.0;
 };
 
 // Candidate lists of one contact interface, built on the host
@@ -185,6 +191,43 @@ int CudaDevSync(CudaDev *dev, CudaScalars *out);
 int CudaDevDownload(CudaDev *dev, unsigned what);
 // Active pairs of contact k at the last step, in candidate order.
 int CudaDevContactPairs(CudaDev *dev, int k, std::vector<CudaContactPair> *pairs);
+// ---- several MPI ranks, one GPU each (the host side is cuda_backend.cpp)
+//
+// Particles [0, n_owned) are owned, [n_owned, n_total) ghosts (the left
+// neighbour's first, then the right one's, as halo.cpp). Set after every
+// ghost-set build; the device arrays grow (keeping their contents) when
+// n_total exceeds their capacity.
+struct CudaParticleSet {
+  int n_owned = 0, n_total = 0;
+  SphParticles P{};          // host arrays [n_total] that downloads write ([0, n_owned)) and uploads read
+  bool upload_state = false; // owned state from P (after a migration); else the device keeps its own
+  const std::vector<int> *send[2] = {nullptr, nullptr}; // owned indices sent to the left / right neighbour
+  int nrecv[2] = {0, 0};
+  // with upload_state: the lists that follow the owned numbering
+  std::vector<int> midspan, section_particles;
+  const int *bond_nbr_start = nullptr, *bond_nbr = nullptr; // bond stencils over the owned particles (bond on)
+  const double *bond_w = nullptr;
+};
+int CudaDevSetParticles(CudaDev *dev, const CudaParticleSet &ps);
+
+// Ghost fields: RATES x, v, mass, rho (before the rates pass); MOMENTUM rho,
+// stress, failed, cs and, with the corrected form, A^-1 (before the momentum
+// pass). Stride: doubles per particle.
+enum CudaHaloKind : int { CUDA_HALO_RATES = 0, CUDA_HALO_MOMENTUM = 1 };
+int CudaDevHaloStride(const CudaDev *dev, int kind);
+// Gathers the send lists' fields into to_left [send[0] x stride] and to_right
+// (host), after the work queued so far (synchronises).
+int CudaDevHaloPack(CudaDev *dev, int kind, double *to_left, double *to_right);
+// Writes the neighbours' fields into the ghost slots (queued on the stream).
+int CudaDevHaloUnpack(CudaDev *dev, int kind, const double *from_left, const double *from_right);
+// The step in two parts: part 1 runs up to the contact forces, then brings
+// back into *mid (synchronises) the partial sums that the ranks add up: each
+// contact body's node contact forces [3 nn] (interface order), then the
+// bond's concrete displacement and velocity at each bar node [6 nb]. Part 2
+// takes the sums over ranks and runs the rest of the step.
+int CudaDevStepPart1(CudaDev *dev, std::vector<double> *mid);
+int CudaDevStepPart2(CudaDev *dev, const std::vector<double> &mid);
+
 // Accumulated per-phase times (ms) since the last call, names and count;
 // zero calls when timing is off. Resets the accumulators.
 int CudaDevTimings(CudaDev *dev, std::vector<const char *> *names, std::vector<double> *ms, long long *steps);

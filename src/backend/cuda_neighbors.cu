@@ -72,6 +72,7 @@ __global__ void CellRangeKernel(int n, const int *__restrict__ key, int *cstart,
 }
 
 // COUNT: number of neighbours into cnt[i]; else insert them, sorted, into idx[off[i]..].
+// Lists of the n owned particles; the cells hold every particle (ghosts too).
 template <bool COUNT>
 __global__ void NeighborKernel(int n, const double *__restrict__ x, NlGrid g, double cut2, const int *__restrict__ sorted,
                                const int *__restrict__ cstart, const int *__restrict__ cend, int *cnt, const int *__restrict__ off,
@@ -113,10 +114,11 @@ size_t AlignUp(size_t b) { return (b + 255) & ~(size_t)255; }
 
 int CudaDevBuildNeighbors(CudaDev *dev)
 {
-  const int n = dev->np;
+  // lists of the owned particles [0, n) over all of them [0, nt) (ghosts with several ranks)
+  const int n = dev->np, nt = dev->n_total;
   const double radius = dev->setup.nl_radius, skin = dev->setup.nl_skin;
   cudaStream_t st = dev->stream;
-  if (!dev->nl_offsets && CudaDevAllocT(dev, &dev->nl_offsets, (size_t)n + 1, "neighbour offsets")) return 1;
+  if (!dev->nl_offsets && CudaDevAllocT(dev, &dev->nl_offsets, (size_t)dev->cap + 1, "neighbour offsets")) return 1;
   if (n == 0) {
     RC_CUDA(cudaMemsetAsync(dev->nl_offsets, 0, sizeof(int), st));
     dev->nl_pairs = 0;
@@ -124,7 +126,7 @@ int CudaDevBuildNeighbors(CudaDev *dev)
     RC_CUDA(cudaStreamSynchronize(st));
     return 0;
   }
-  const int nblk = (n + BS - 1) / BS;
+  const int nblk = (n + BS - 1) / BS, nblk_t = (nt + BS - 1) / BS;
 
   // ---- bounding box (and a check that every position is finite)
   unsigned long long hbox[6];
@@ -137,7 +139,7 @@ int CudaDevBuildNeighbors(CudaDev *dev)
     const int big = 0x7fffffff;
     RC_CUDA(cudaMemcpyAsync(dbox, init, sizeof(init), cudaMemcpyHostToDevice, st));
     RC_CUDA(cudaMemcpyAsync(dbad, &big, sizeof(int), cudaMemcpyHostToDevice, st));
-    BBoxKernel<<<nblk, BS, 0, st>>>(n, dev->x, dbox, dbad);
+    BBoxKernel<<<nblk_t, BS, 0, st>>>(nt, dev->x, dbox, dbad);
     RC_CUDA_LAUNCHED("BBoxKernel");
     RC_CUDA(cudaMemcpyAsync(hbox, dbox, sizeof(hbox), cudaMemcpyDeviceToHost, st));
     RC_CUDA(cudaMemcpyAsync(&hbad, dbad, sizeof(int), cudaMemcpyDeviceToHost, st));
@@ -155,7 +157,7 @@ int CudaDevBuildNeighbors(CudaDev *dev)
   for (;;) {
     ncells = 1.0;
     for (int d = 0; d < 3; ++d) ncells *= std::floor((hi[d] - lo[d]) / cell) + 1.0;
-    if (ncells <= 4.0 * n + 64.0) break;
+    if (ncells <= 4.0 * nt + 64.0) break;
     cell *= 1.26;
   }
   NlGrid g;
@@ -167,13 +169,13 @@ int CudaDevBuildNeighbors(CudaDev *dev)
 
   // ---- scratch: keys, values (in and out), counts, cell ranges, CUB temporaries
   size_t sort_bytes = 0, scan_bytes = 0;
-  RC_CUDA(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, (int *)nullptr, (int *)nullptr, (int *)nullptr, (int *)nullptr, n, 0, bits,
+  RC_CUDA(cub::DeviceRadixSort::SortPairs(nullptr, sort_bytes, (int *)nullptr, (int *)nullptr, (int *)nullptr, (int *)nullptr, nt, 0, bits,
                                           st));
   RC_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, scan_bytes, (int *)nullptr, (int *)nullptr, n + 1, st));
   const size_t tmp_bytes = std::max(sort_bytes, scan_bytes);
-  const size_t ints_b = AlignUp(sizeof(int) * (size_t)n), cells_b = AlignUp(sizeof(int) * (size_t)ncell);
+  const size_t ints_b = AlignUp(sizeof(int) * (size_t)nt), cells_b = AlignUp(sizeof(int) * (size_t)ncell);
   const size_t need = 4 * ints_b + AlignUp(sizeof(int) * ((size_t)n + 1)) + 2 * cells_b + AlignUp(tmp_bytes);
-  const size_t pool = 22 * sizeof(double) * (size_t)n;
+  const size_t pool = 22 * sizeof(double) * (size_t)dev->cap;
   char *base = (char *)dev->scratch;
   if (need > pool) {
     if (dev->nl_tmp_bytes < need) {
@@ -194,13 +196,13 @@ int CudaDevBuildNeighbors(CudaDev *dev)
   int *cend = (int *)((char *)cstart + cells_b);
   void *tmp = (char *)cend + cells_b;
 
-  CellKeyKernel<<<nblk, BS, 0, st>>>(n, dev->x, g, key_in, val_in);
+  CellKeyKernel<<<nblk_t, BS, 0, st>>>(nt, dev->x, g, key_in, val_in);
   RC_CUDA_LAUNCHED("CellKeyKernel");
   size_t tb = tmp_bytes;
-  RC_CUDA(cub::DeviceRadixSort::SortPairs(tmp, tb, key_in, key_out, val_in, val_out, n, 0, bits, st));
+  RC_CUDA(cub::DeviceRadixSort::SortPairs(tmp, tb, key_in, key_out, val_in, val_out, nt, 0, bits, st));
   RC_CUDA(cudaMemsetAsync(cstart, 0, sizeof(int) * (size_t)ncell, st));
   RC_CUDA(cudaMemsetAsync(cend, 0, sizeof(int) * (size_t)ncell, st));
-  CellRangeKernel<<<nblk, BS, 0, st>>>(n, key_out, cstart, cend);
+  CellRangeKernel<<<nblk_t, BS, 0, st>>>(nt, key_out, cstart, cend);
   RC_CUDA_LAUNCHED("CellRangeKernel");
   const double cut2 = cutoff * cutoff;
   RC_CUDA(cudaMemsetAsync(cnt + n, 0, sizeof(int), st));
@@ -224,7 +226,7 @@ int CudaDevBuildNeighbors(CudaDev *dev)
   }
   NeighborKernel<false><<<nblk, BS, 0, st>>>(n, dev->x, g, cut2, val_out, cstart, cend, nullptr, dev->nl_offsets, dev->nl_indices);
   RC_CUDA_LAUNCHED("NeighborKernel<fill>");
-  RC_CUDA(cudaMemcpyAsync(dev->xb, dev->x, 3 * sizeof(double) * (size_t)n, cudaMemcpyDeviceToDevice, st));
+  RC_CUDA(cudaMemcpyAsync(dev->xb, dev->x, 3 * sizeof(double) * (size_t)nt, cudaMemcpyDeviceToDevice, st));
   RC_CUDA(cudaStreamSynchronize(st));
   dev->nl_pairs = (size_t)total;
   return 0;

@@ -124,7 +124,7 @@ int SetupParticles(CudaDev *dev, const CudaSetup &su)
 {
   const size_t n = su.np;
   const SphParticles &P = su.P;
-  dev->np = su.np;
+  dev->np = dev->n_total = dev->cap = su.np;
   if (Upload(dev, &dev->x, P.x, 3 * n, "particle positions")) return 1;
   if (Upload(dev, &dev->v, P.v, 3 * n, "particle velocities")) return 1;
   if (Upload(dev, &dev->x0, P.x0, 3 * n, "particle initial positions")) return 1;
@@ -279,32 +279,24 @@ int SetupContacts(CudaDev *dev, const CudaSetup &su)
   return 0;
 }
 
-int SetupBond(CudaDev *dev, const CudaSetup &su)
+// Stencils of the bar nodes over the owned particles, and for each bonded
+// particle its entries in node order (the host subtracts w F_a in node
+// order); the node of an entry is found again by bisection of nbr_start (4
+// bytes an entry, not 8). Replaced after a migration (several ranks).
+int BondUploadStencils(CudaDev *dev, const int *nbr_start, const int *nbr, const double *w, int np)
 {
-  const CudaSetupBond &b = su.bond;
   DevBond &d = dev->bond;
-  d.on = b.on;
-  if (!b.on) return 0;
-  d.body = b.body, d.nb = b.nb, d.law = b.law, d.par = b.par;
-  const int nb = b.nb, nent = b.nbr_start[nb];
+  const int nb = d.nb, nent = nbr_start[nb];
+  for (void *p : {(void *)d.nbr_start, (void *)d.nbr, (void *)d.w, (void *)d.pp, (void *)d.pstart, (void *)d.pentry}) CudaDevFree(dev, p);
+  d.nbr_start = d.nbr = d.pp = d.pstart = d.pentry = nullptr;
+  d.w = nullptr;
   d.nentry = nent;
-  if (Upload(dev, &d.node, b.node, nb, "bond nodes")) return 1;
-  if (Upload(dev, &d.t, b.t, 3 * (size_t)nb, "bond tangents")) return 1;
-  if (Upload(dev, &d.area, b.area, nb, "bond areas")) return 1;
-  if (Upload(dev, &d.k_perp, b.k_perp, nb, "bond tie stiffness")) return 1;
-  if (Upload(dev, &d.c_perp, b.c_perp, nb, "bond tie damping")) return 1;
-  if (Upload(dev, &d.nbr_start, b.nbr_start, (size_t)nb + 1, "bond neighbour offsets")) return 1;
-  if (Upload(dev, &d.nbr, b.nbr, nent, "bond neighbours")) return 1;
-  if (Upload(dev, &d.w, b.w, nent, "bond weights")) return 1;
-  if (Upload(dev, &d.hist, b.hist, nb, "bond history")) return 1;
-  if (Upload(dev, &d.F, b.F, 3 * (size_t)nb, "bond forces")) return 1;
-  // Particle side: the host subtracts w F_a in node order, so each particle
-  // lists its entries (indices into nbr / w) by node; the node of an entry is
-  // found again by bisection of nbr_start (4 bytes an entry, not 8).
-  const int np = su.np;
+  if (Upload(dev, &d.nbr_start, nbr_start, (size_t)nb + 1, "bond neighbour offsets")) return 1;
+  if (Upload(dev, &d.nbr, nbr, nent, "bond neighbours")) return 1;
+  if (Upload(dev, &d.w, w, nent, "bond weights")) return 1;
   std::vector<int> cnt(np, 0);
   for (int e = 0; e < nent; ++e) {
-    const int p = b.nbr[e];
+    const int p = nbr[e];
     if (p < 0 || p >= np) return CudaDevFailMsg(dev, "CUDA backend: bond neighbour %d outside the %d particles", p, np);
     cnt[p]++;
   }
@@ -318,11 +310,30 @@ int SetupBond(CudaDev *dev, const CudaSetup &su)
   std::vector<int> pentry(nent);
   std::vector<int> fill(pstart.begin(), pstart.end() - 1);
   for (int a = 0; a < nb; ++a)
-    for (int e = b.nbr_start[a]; e < b.nbr_start[a + 1]; ++e) pentry[fill[slot[b.nbr[e]]]++] = e;
+    for (int e = nbr_start[a]; e < nbr_start[a + 1]; ++e) pentry[fill[slot[nbr[e]]]++] = e;
   d.nbp = (int)pp.size();
   if (UploadVec(dev, &d.pp, pp, "bonded particles")) return 1;
   if (UploadVec(dev, &d.pstart, pstart, "bonded particle offsets")) return 1;
   if (Upload(dev, &d.pentry, pentry.data(), pentry.size(), "bonded particle entries")) return 1;
+  return 0;
+}
+
+int SetupBond(CudaDev *dev, const CudaSetup &su)
+{
+  const CudaSetupBond &b = su.bond;
+  DevBond &d = dev->bond;
+  d.on = b.on;
+  if (!b.on) return 0;
+  d.body = b.body, d.nb = b.nb, d.law = b.law, d.par = b.par;
+  const int nb = b.nb;
+  if (Upload(dev, &d.node, b.node, nb, "bond nodes")) return 1;
+  if (Upload(dev, &d.t, b.t, 3 * (size_t)nb, "bond tangents")) return 1;
+  if (Upload(dev, &d.area, b.area, nb, "bond areas")) return 1;
+  if (Upload(dev, &d.k_perp, b.k_perp, nb, "bond tie stiffness")) return 1;
+  if (Upload(dev, &d.c_perp, b.c_perp, nb, "bond tie damping")) return 1;
+  if (BondUploadStencils(dev, b.nbr_start, b.nbr, b.w, su.np)) return 1;
+  if (Upload(dev, &d.hist, b.hist, nb, "bond history")) return 1;
+  if (Upload(dev, &d.F, b.F, 3 * (size_t)nb, "bond forces")) return 1;
   const int nn = su.bodies[b.body].fb.nn;
   std::vector<int> bon(nn, -1);
   for (int a = 0; a < nb; ++a) {
@@ -331,6 +342,21 @@ int SetupBond(CudaDev *dev, const CudaSetup &su)
   }
   if (UploadVec(dev, &d.bond_of_node, bon, "bond index of nodes")) return 1;
   return 0;
+}
+
+// Several ranks: the mid-step block (contact bodies' node forces, bond motion).
+int SetupMid(CudaDev *dev)
+{
+  int off = 0;
+  dev->mid_cf0.assign(dev->contacts.size(), 0);
+  for (size_t k = 0; k < dev->contacts.size(); ++k) {
+    dev->mid_cf0[k] = off / 3;
+    off += 3 * dev->hbodies[dev->contacts[k].body].fb.nn;
+  }
+  dev->mid_uv0 = off;
+  if (dev->bond.on) off += 6 * dev->bond.nb;
+  dev->mid_n = off;
+  return CudaDevAllocT(dev, &dev->mid, (size_t)off, "mid-step sums over ranks");
 }
 } // namespace
 
@@ -341,7 +367,10 @@ int CudaDevCreate(const CudaSetup &su, CudaDev **out, char *err, size_t len)
   dev->setup = su;
   dev->device = su.device;
   dev->debug = su.debug;
-  dev->use_graph = su.graph && !su.timing && !su.debug;
+  // several ranks: the host exchanges in the middle of every step (no graph)
+  dev->use_graph = su.graph && !su.timing && !su.debug && !su.mpi;
+  dev->mpi = su.mpi;
+  dev->body_share = su.body_share;
   dev->timing.on = su.timing;
   int rc = 0;
   do {
@@ -359,6 +388,7 @@ int CudaDevCreate(const CudaSetup &su, CudaDev **out, char *err, size_t len)
     if ((rc = SetupBodies(dev, su))) break;
     if ((rc = SetupContacts(dev, su))) break;
     if ((rc = SetupBond(dev, su))) break;
+    if (su.mpi && (rc = SetupMid(dev))) break;
     if ((rc = CudaDevAllocT(dev, &dev->S, 1, "step scalars"))) break;
     if ((rc = CudaDevAllocT(dev, &dev->skip, 1, "skip flag"))) break;
     if ((rc = CudaDevAllocT(dev, &dev->ranges, SUM_COUNT, "reduction table"))) break;
@@ -510,6 +540,135 @@ int CudaDevContactPairs(CudaDev *dev, int k, std::vector<CudaContactPair> *pairs
     a.k = rec[8 * (size_t)c + 7];
     pairs->push_back(a);
   }
+  return 0;
+}
+
+// ---------------------------------------------------------------- several ranks: the particle set
+
+namespace
+{
+// Per-particle device arrays that carry data between steps (the scratch pool does not).
+struct DevParticleArray {
+  double **p;
+  int bs;
+  const char *what;
+};
+std::vector<DevParticleArray> DevParticleArrays(CudaDev *dev)
+{
+  std::vector<DevParticleArray> a = {{&dev->x, 3, "particle positions"},
+                                     {&dev->v, 3, "particle velocities"},
+                                     {&dev->x0, 3, "particle initial positions"},
+                                     {&dev->mass, 1, "particle masses"},
+                                     {&dev->rho, 1, "particle densities"},
+                                     {&dev->stress, 6, "particle stresses"},
+                                     {&dev->hist, CONCRETE_HIST_SIZE, "particle material history"},
+                                     {&dev->damage, 1, "particle damage"},
+                                     {&dev->failed, 1, "particle failure flags"},
+                                     {&dev->cs, 1, "particle sound speeds"},
+                                     {&dev->xb, 3, "neighbour-list build positions"}};
+  if (dev->work) a.push_back({&dev->work, 1, "particle stress work"});
+  return a;
+}
+
+// Room for n particles: every array is reallocated with some headroom and
+// keeps its first n_total entries; the scratch pool is new (poisoned) and
+// the neighbour offsets go (the lists are rebuilt next).
+int GrowParticles(CudaDev *dev, int n)
+{
+  if (n <= dev->cap) return 0;
+  const size_t cap = (size_t)n + (size_t)n / 8 + 64, keep = (size_t)dev->n_total;
+  RC_CUDA(cudaStreamSynchronize(dev->stream));
+  for (const DevParticleArray &a : DevParticleArrays(dev)) {
+    double *q = nullptr;
+    if (CudaDevAllocT(dev, &q, cap * a.bs, a.what)) return 1;
+    if (keep) RC_CUDA(cudaMemcpyAsync(q, *a.p, keep * a.bs * sizeof(double), cudaMemcpyDeviceToDevice, dev->stream));
+    RC_CUDA(cudaStreamSynchronize(dev->stream));
+    CudaDevFree(dev, *a.p);
+    *a.p = q;
+  }
+  CudaDevFree(dev, dev->scratch);
+  dev->scratch = nullptr;
+  if (CudaDevAllocT(dev, &dev->scratch, 22 * cap, "particle scratch pool")) return 1;
+  RC_CUDA(cudaMemsetAsync(dev->scratch, 0xff, 22 * cap * sizeof(double), dev->stream));
+  dev->bufA = dev->scratch;
+  dev->bufB = dev->bufA + 9 * cap;
+  dev->acc = dev->bufB + 6 * cap;
+  dev->fext = dev->acc + 3 * cap;
+  dev->vol = dev->fext + 3 * cap;
+  CudaDevFree(dev, dev->nl_offsets);
+  dev->nl_offsets = nullptr;
+  RC_CUDA(cudaStreamSynchronize(dev->stream));
+  dev->cap = (int)cap;
+  return 0;
+}
+
+template <class T>
+int UploadAsync(CudaDev *dev, T *d, const T *h, size_t count)
+{
+  if (count) RC_CUDA(cudaMemcpyAsync(d, h, count * sizeof(T), cudaMemcpyHostToDevice, dev->stream));
+  return 0;
+}
+
+int ReplaceList(CudaDev *dev, int **d, const std::vector<int> &h, const char *what)
+{
+  CudaDevFree(dev, *d);
+  *d = nullptr;
+  return UploadVec(dev, d, h, what);
+}
+} // namespace
+
+int CudaDevSetParticles(CudaDev *dev, const CudaParticleSet &ps)
+{
+  const int no = ps.n_owned, nt = ps.n_total;
+  const int ns0 = (int)ps.send[0]->size(), ns1 = (int)ps.send[1]->size();
+  if (no < 0 || nt != no + ps.nrecv[0] + ps.nrecv[1])
+    return CudaDevFailMsg(dev, "CUDA backend: particle set of %d owned, %d in all, %d + %d ghosts", no, nt, ps.nrecv[0], ps.nrecv[1]);
+  if (!ps.upload_state && no != dev->np)
+    return CudaDevFailMsg(dev, "CUDA backend: the owned particles changed (%d -> %d) without a state upload", dev->np, no);
+  if ((dev->work != nullptr) != (ps.P.work != nullptr)) return CudaDevFailMsg(dev, "CUDA backend: the stress-work accumulator came or went");
+  RC_CUDA(cudaStreamSynchronize(dev->stream));
+  if (GrowParticles(dev, nt)) return 1;
+  dev->np = no, dev->n_total = nt;
+  dev->setup.np = no;
+  dev->setup.P = ps.P;
+  if (ps.upload_state) {
+    const SphParticles &P = ps.P;
+    const size_t n = no;
+    if (UploadAsync(dev, dev->x, P.x, 3 * n) || UploadAsync(dev, dev->v, P.v, 3 * n) || UploadAsync(dev, dev->x0, P.x0, 3 * n) ||
+        UploadAsync(dev, dev->mass, P.mass, n) || UploadAsync(dev, dev->rho, P.rho, n) || UploadAsync(dev, dev->stress, P.stress, 6 * n) ||
+        UploadAsync(dev, dev->hist, P.hist, (size_t)CONCRETE_HIST_SIZE * n) || UploadAsync(dev, dev->damage, P.damage, n) ||
+        UploadAsync(dev, dev->failed, P.failed, n) || UploadAsync(dev, dev->cs, P.cs, n) || UploadAsync(dev, dev->xb, P.x, 3 * n))
+      return 1;
+    if (dev->work && UploadAsync(dev, dev->work, P.work, n)) return 1;
+    RC_CUDA(cudaStreamSynchronize(dev->stream));
+    dev->setup.midspan = ps.midspan;
+    dev->nmid = (int)ps.midspan.size();
+    if (ReplaceList(dev, &dev->midspan, ps.midspan, "midspan particle list")) return 1;
+    CudaDevFree(dev, dev->mid_z);
+    dev->mid_z = nullptr;
+    if (CudaDevAllocT(dev, &dev->mid_z, ps.midspan.size(), "midspan positions")) return 1;
+    dev->setup.section_particles = ps.section_particles;
+    dev->nsec = (int)ps.section_particles.size();
+    if (dev->nsec > no) return CudaDevFailMsg(dev, "CUDA backend: %d section particles of %d", dev->nsec, no);
+    if (ReplaceList(dev, &dev->sec_idx, ps.section_particles, "section recorder particle list")) return 1;
+    if (dev->bond.on && BondUploadStencils(dev, ps.bond_nbr_start, ps.bond_nbr, ps.bond_w, no)) return 1;
+  }
+  // halo lists: the send lists one after the other
+  std::vector<int> idx(ps.send[0]->begin(), ps.send[0]->end());
+  idx.insert(idx.end(), ps.send[1]->begin(), ps.send[1]->end());
+  for (int i : idx)
+    if (i < 0 || i >= no) return CudaDevFailMsg(dev, "CUDA backend: halo send entry %d outside the %d owned particles", i, no);
+  const int nr = ps.nrecv[0] + ps.nrecv[1], maxs = 15; // the widest halo (CudaDevHaloStride)
+  if (EnsureCap(dev, &dev->halo_idx, &dev->cap_halo_idx, idx.size(), "halo send list")) return 1;
+  if (EnsureCap(dev, &dev->halo_sbuf, &dev->cap_halo_sbuf, (size_t)maxs * idx.size(), "halo send buffer")) return 1;
+  if (EnsureCap(dev, &dev->halo_rbuf, &dev->cap_halo_rbuf, (size_t)maxs * nr, "halo receive buffer")) return 1;
+  if (UploadAsync(dev, dev->halo_idx, idx.data(), idx.size())) return 1;
+  dev->nsend[0] = ns0, dev->nsend[1] = ns1;
+  dev->nrecv[0] = ps.nrecv[0], dev->nrecv[1] = ps.nrecv[1];
+  // the lists went up through cudaMemcpy (the legacy stream): wait for every stream
+  RC_CUDA(cudaDeviceSynchronize());
+  dev->plan.valid = false;
+  dev->graph_valid = false;
   return 0;
 }
 

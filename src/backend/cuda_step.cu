@@ -237,9 +237,13 @@ struct BondArgs {
   BondHist *hist;
   double *F;
   const double *bx, *bX0, *bv; // bar nodes
+  double share;                // the node part of the work: 1, or SolverMpi::body_share with several ranks
 };
 
-__global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int *skip, BondArgs b, SphParticles P, double *red, int off_bf, int g)
+// uv: with several ranks, the concrete displacement and velocity at each node
+// summed over ranks [6 nb] (null: from this rank's stencils, which are whole)
+__global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int *skip, BondArgs b, SphParticles P, const double *uv, double *red,
+                                                       int off_bf, int g)
 {
   if (CudaSkip(S, skip, CUDA_PHASE_BOND)) return;
   const int a = blockIdx.x * BS_B + threadIdx.x;
@@ -248,7 +252,10 @@ __global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
     double u_a[3], u_c[3], v_c[3];
     for (int d = 0; d < 3; ++d) u_a[d] = b.bx[3 * n + d] - b.bX0[3 * n + d];
-    BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
+    if (uv)
+      for (int d = 0; d < 3; ++d) u_c[d] = uv[6 * (size_t)a + d], v_c[d] = uv[6 * (size_t)a + 3 + d];
+    else
+      BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
     BondNodeForce out;
     const int st = BondNodeEvaluate(b.law, u_a, b.bv + 3 * n, u_c, v_c, b.t + 3 * (size_t)a, b.area[a], b.k_perp[a], b.c_perp[a], &b.hist[a], &out);
     for (int d = 0; d < 3; ++d) b.F[3 * (size_t)a + d] = F[d] = out.F[d];
@@ -349,6 +356,7 @@ __global__ void IntegrateParticlesKernel(CudaScalars *S, const int *skip, int n,
 struct NodeContact {
   const int *node_start, *node_entry, *rec_face;
   const double *rec, *xn_build;
+  const double *cf; // several ranks: the node contact forces summed over ranks [3 nn] (null: gathered here)
 };
 
 struct NodeArgs {
@@ -374,12 +382,15 @@ __global__ void __launch_bounds__(BS_NODE) NodeKernel(CudaScalars *S, const int 
     double f[3] = {0.0, 0.0, -m * g};
     if (db.contact >= 0) {
       const NodeContact &c = na.c[db.contact];
-      for (int e = c.node_start[n]; e < c.node_start[n + 1]; ++e) {
-        const int cand = c.node_entry[3 * e], face = c.node_entry[3 * e + 1], corner = c.node_entry[3 * e + 2];
-        if (c.rec_face[cand] != face) continue;
-        const double *r = c.rec + 8 * (size_t)cand;
-        for (int d = 0; d < 3; ++d) f[d] -= r[corner] * r[4 + d];
-      }
+      if (c.cf)
+        for (int d = 0; d < 3; ++d) f[d] -= c.cf[3 * (size_t)n + d];
+      else
+        for (int e = c.node_start[n]; e < c.node_start[n + 1]; ++e) {
+          const int cand = c.node_entry[3 * e], face = c.node_entry[3 * e + 1], corner = c.node_entry[3 * e + 2];
+          if (c.rec_face[cand] != face) continue;
+          const double *r = c.rec + 8 * (size_t)cand;
+          for (int d = 0; d < 3; ++d) f[d] -= r[corner] * r[4 + d];
+        }
     }
     if (db.bonded) {
       const int a = na.bond_of_node[n];
@@ -402,7 +413,7 @@ __global__ void __launch_bounds__(BS_NODE) NodeKernel(CudaScalars *S, const int 
       v[d] += dtv * f[d] * im;
       x[d] += dt * v[d];
     }
-    wg = -(m * g * dt * v[2]);
+    wg = -(m * g * dt * v[2]); // times body_share in the finalize kernel
     if (!IsFinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2])) CudaFlag(S, CUDA_PHASE_NODE_NAN0 + b, RC_STATUS_NAN, n);
     if (db.contact >= 0) {
       const double *xb = na.c[db.contact].xn_build + 3 * (size_t)n;
@@ -463,11 +474,39 @@ __global__ void __launch_bounds__(BS_B) BondWorkKernel(const CudaScalars *S, con
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
     double u_c[3], v_c[3];
     BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
-    for (int d = 0; d < 3; ++d) w += b.F[3 * (size_t)a + d] * (b.bv[3 * n + d] - v_c[d]);
+    // several ranks: v_c is this rank's part, the node term is counted once (SolverBondWorkIncrement)
+    for (int d = 0; d < 3; ++d) w += b.F[3 * (size_t)a + d] * (b.share * b.bv[3 * n + d] - v_c[d]);
   }
   const double s[1] = {w};
   const int off[1] = {off_bw};
   BlockSums<BS_B, 1>(s, red, off, blockIdx.x);
+}
+
+// Several ranks: the contact forces on each node of a contact body from this
+// rank's pairs (NodeKernel's gather, summed from zero), into cf[3 nn].
+__global__ void NodeContactSumKernel(int nn, const int *node_start, const int *node_entry, const int *rec_face, const double *rec, double *cf)
+{
+  const int n = blockIdx.x * blockDim.x + threadIdx.x;
+  if (n >= nn) return;
+  double f[3] = {0.0, 0.0, 0.0};
+  for (int e = node_start[n]; e < node_start[n + 1]; ++e) {
+    const int cand = node_entry[3 * e], face = node_entry[3 * e + 1], corner = node_entry[3 * e + 2];
+    if (rec_face[cand] != face) continue;
+    const double *r = rec + 8 * (size_t)cand;
+    for (int d = 0; d < 3; ++d) f[d] += r[corner] * r[4 + d];
+  }
+  for (int d = 0; d < 3; ++d) cf[3 * (size_t)n + d] = f[d];
+}
+
+// Several ranks: this rank's part of the concrete displacement and velocity
+// at each bar node (SolverBondApply's partial sums), into uv[6 nb].
+__global__ void BondMotionKernel(int nb, const int *nbr_start, const int *nbr, const double *w, const double *x, const double *x0,
+                                 const double *v, double *uv)
+{
+  const int a = blockIdx.x * blockDim.x + threadIdx.x;
+  if (a >= nb) return;
+  const int j0 = nbr_start[a], nn = nbr_start[a + 1] - j0;
+  BondConcreteMotion(nn, nbr + j0, w + j0, x, x0, v, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3);
 }
 
 struct FinArgs {
@@ -475,6 +514,7 @@ struct FinArgs {
   int cbody[CUDA_MAX_CONTACTS];
   double cmargin[CUDA_MAX_CONTACTS];
   double skin;
+  double share; // replicated terms (bodies, the bond's force on the bar): 1, or SolverMpi::body_share
 };
 
 __global__ void __launch_bounds__(BS_FIN) FinalizeKernel(CudaScalars *S, const int *skip, const double *red, const CudaRedRange *ranges, FinArgs fa)
@@ -509,14 +549,17 @@ __global__ void __launch_bounds__(BS_FIN) FinalizeKernel(CudaScalars *S, const i
     for (int d = 0; d < 3; ++d) S->interface_force[fa.cbody[k]][d] += sums[SUM_CF0 + 3 * k + d];
     S->contact_power[k] = sums[SUM_CP0 + k];
   }
+  // several ranks: the contact terms are this rank's; the replicated ones
+  // count with share (1 on rank 0, 0 elsewhere: once in the sum over ranks);
+  // one rank: share = 1 and every product below is exact
   if (fa.bond)
-    for (int d = 0; d < 3; ++d) S->interface_force[fa.bond_body][d] += sums[SUM_BF0 + d];
+    for (int d = 0; d < 3; ++d) S->interface_force[fa.bond_body][d] += fa.share * sums[SUM_BF0 + d];
   for (int b = 0; b < fa.nbody; ++b) {
-    S->internal += dts * sums[SUM_IPW0 + b];
-    S->hourglass += dts * sums[SUM_HPW0 + b];
+    S->internal += fa.share * dts * sums[SUM_IPW0 + b];
+    S->hourglass += fa.share * dts * sums[SUM_HPW0 + b];
   }
   double wg = sums[SUM_WG_P];
-  for (int b = 0; b < fa.nbody; ++b) wg += sums[SUM_WG0 + b];
+  for (int b = 0; b < fa.nbody; ++b) wg += fa.share * sums[SUM_WG0 + b];
   S->external += wg;
   for (int k = 0; k < fa.ncontact; ++k) S->contact -= 0.5 * dt * (sums[SUM_CP0 + k] + sums[SUM_CW0 + k]);
   if (fa.bond) S->bond -= sums[SUM_BW] * dt;
@@ -544,7 +587,8 @@ SphParticles CudaDevParticles(const CudaDev *dev)
 {
   SphParticles P;
   std::memset(&P, 0, sizeof(P));
-  P.n_owned = P.n_total = dev->np;
+  P.n_owned = dev->np;
+  P.n_total = dev->n_total; // ghosts after the owned particles (several ranks)
   P.x = dev->x, P.v = dev->v, P.x0 = dev->x0, P.mass = dev->mass, P.rho = dev->rho;
   P.stress = dev->stress, P.hist = dev->hist, P.damage = dev->damage, P.failed = dev->failed, P.cs = dev->cs;
   P.vol = dev->vol;
@@ -559,6 +603,7 @@ int CudaDevPlan(CudaDev *dev)
   CudaDev::Plan &p = dev->plan;
   const int n = dev->np;
   p.g_p256 = Blocks(n, BS_P);
+  p.g_p256t = Blocks(dev->n_total, BS_P);
   p.g_stress = Blocks(n, BS_STRESS);
   p.g_mom = Blocks(n, BS_MOM);
   p.g_int = Blocks(n, BS_P);
@@ -690,7 +735,47 @@ void LaunchMomentum(int asm_mode, const MomentumLaunch &m)
     MomentumKernel<FORM, KERNEL, SPH_AS_POW><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
 }
 
-int EnqueueStep(CudaDev *dev)
+// Several ranks, after the contact pass: each contact body's node contact
+// forces gathered in the order NodeKernel adds them, and the bond's partial
+// concrete motion at each bar node (this rank's stencil entries), into dev->mid.
+int EnqueueMidSums(CudaDev *dev)
+{
+  cudaStream_t st = dev->stream;
+  for (size_t k = 0; k < dev->contacts.size(); ++k) {
+    const DevContact &c = dev->contacts[k];
+    const int nn = dev->hbodies[c.body].fb.nn;
+    if (!nn) continue;
+    NodeContactSumKernel<<<Blocks(nn, BS_NODE), BS_NODE, 0, st>>>(nn, c.node_start, c.node_entry, c.rec_face, c.rec,
+                                                                   dev->mid + 3 * (size_t)dev->mid_cf0[k]);
+    RC_CUDA_LAUNCHED("NodeContactSumKernel");
+  }
+  if (dev->bond.on && dev->bond.nb) {
+    const DevBond &b = dev->bond;
+    BondMotionKernel<<<Blocks(b.nb, BS_B), BS_B, 0, st>>>(b.nb, b.nbr_start, b.nbr, b.w, dev->x, dev->x0, dev->v, dev->mid + dev->mid_uv0);
+    RC_CUDA_LAUNCHED("BondMotionKernel");
+  }
+  return 0;
+}
+
+// -cuda_timing: the phase times of the step just queued (synchronises).
+int AddTimings(CudaDev *dev)
+{
+  if (!dev->timing.on) return 0;
+  RC_CUDA(cudaEventSynchronize(dev->timing.ev[N_TIMING]));
+  if (dev->timing.ms.size() != (size_t)N_TIMING) dev->timing.ms.assign(N_TIMING, 0.0);
+  for (int k = 0; k < N_TIMING; ++k) {
+    float ms = 0.0f;
+    RC_CUDA(cudaEventElapsedTime(&ms, dev->timing.ev[k], dev->timing.ev[k + 1]));
+    dev->timing.ms[k] += ms;
+  }
+  dev->timing.steps++;
+  return 0;
+}
+
+// part 0: the whole step (one rank); several ranks: 1 up to the contact
+// forces, then the mid-step partial sums (EnqueueMidSums); 2 the rest, with
+// their sums over ranks in dev->mid.
+int EnqueueStep(CudaDev *dev, int part)
 {
   const CudaSetup &su = dev->setup;
   const CudaDev::Plan &p = dev->plan;
@@ -706,52 +791,55 @@ int EnqueueStep(CudaDev *dev)
   nb.n_owned = n, nb.offsets = dev->nl_offsets, nb.indices = dev->nl_indices;
   const SphParticles base = CudaDevParticles(dev);
 
-  if (Mark(dev, 0)) return 1;
-  PrologueKernel<<<1, 64, 0, st>>>(S, dev->skip);
-  RC_CUDA_LAUNCHED("PrologueKernel");
-  // ---- rates (drho lives in acc until the stress pass)
-  SphParticles P = base;
-  P.L = dev->bufA, P.drho = dev->acc, P.ainv = corrected ? dev->bufB : nullptr;
-  if (n > 0) {
-    VolumeKernel<<<p.g_p256, BS_P, 0, st>>>(S, skip, P);
-    RC_CUDA_LAUNCHED("VolumeKernel");
-    if (cubic) RatesKernel<SPH_KERNEL_CUBIC_SPLINE><<<Blocks(n, BS_RATES), BS_RATES, 0, st>>>(S, skip, kc, P, nb);
-    else RatesKernel<SPH_KERNEL_WENDLAND_C2><<<Blocks(n, BS_RATES), BS_RATES, 0, st>>>(S, skip, kc, P, nb);
-    RC_CUDA_LAUNCHED("RatesKernel");
-  }
-  if (Mark(dev, 1)) return 1;
-  // ---- stress (and fext = 0)
-  if (n > 0) {
-    StressKernel<<<p.g_stress, BS_STRESS, 0, st>>>(S, skip, sph, su.concrete, su.particle_size, P, dev->fext, dev->red, p.off_pw);
-    RC_CUDA_LAUNCHED("StressKernel");
-  }
-  if (Mark(dev, 2)) return 1;
-  // ---- contact: one launch for every interface when their candidates are
-  // disjoint, else one interface after the other (the host's order)
-  {
-    ContactAll all;
-    std::memset(&all, 0, sizeof(all));
-    for (size_t k = 0; k < dev->contacts.size(); ++k) {
-      const DevContact &c = dev->contacts[k];
-      const DevBody &db = dev->hbodies[c.body];
-      ContactArgs &a = all.c[k];
-      a.par = c.par, a.phase = CUDA_PHASE_CONTACT0 + (int)k, a.ncand = c.ncand;
-      a.cand_particle = c.cand_particle, a.cand_start = c.cand_start, a.cand_face = c.cand_face, a.quad = c.quad;
-      a.face_min_mass = c.face_min_mass, a.rec_face = c.rec_face, a.rec = c.rec, a.bx = db.fb.x, a.bv = db.fb.v;
-      all.block0[k] = p.cw_block0[k], all.off_cf[k] = p.off_cf[k], all.off_cp[k] = p.off_cp[k], all.g[k] = p.g_contact[k];
+  if (part != 2) {
+    if (Mark(dev, 0)) return 1;
+    PrologueKernel<<<1, 64, 0, st>>>(S, dev->skip);
+    RC_CUDA_LAUNCHED("PrologueKernel");
+    // ---- rates (drho lives in acc until the stress pass)
+    SphParticles P = base;
+    P.L = dev->bufA, P.drho = dev->acc, P.ainv = corrected ? dev->bufB : nullptr;
+    if (n > 0) {
+      VolumeKernel<<<p.g_p256t, BS_P, 0, st>>>(S, skip, P);
+      RC_CUDA_LAUNCHED("VolumeKernel");
+      if (cubic) RatesKernel<SPH_KERNEL_CUBIC_SPLINE><<<Blocks(n, BS_RATES), BS_RATES, 0, st>>>(S, skip, kc, P, nb);
+      else RatesKernel<SPH_KERNEL_WENDLAND_C2><<<Blocks(n, BS_RATES), BS_RATES, 0, st>>>(S, skip, kc, P, nb);
+      RC_CUDA_LAUNCHED("RatesKernel");
     }
-    if (p.contact_fused && p.g_cwork) {
-      ContactAllKernel<<<p.g_cwork, BS_C, 0, st>>>(S, skip, p.cw_blocks, all, base, dev->fext, dev->red);
-      RC_CUDA_LAUNCHED("ContactAllKernel");
-    } else {
+    if (Mark(dev, 1)) return 1;
+    // ---- stress (and fext = 0)
+    if (n > 0) {
+      StressKernel<<<p.g_stress, BS_STRESS, 0, st>>>(S, skip, sph, su.concrete, su.particle_size, P, dev->fext, dev->red, p.off_pw);
+      RC_CUDA_LAUNCHED("StressKernel");
+    }
+    if (Mark(dev, 2)) return 1;
+    // ---- contact: one launch for every interface when their candidates are
+    // disjoint, else one interface after the other (the host's order)
+    {
+      ContactAll all;
+      std::memset(&all, 0, sizeof(all));
       for (size_t k = 0; k < dev->contacts.size(); ++k) {
-        if (!dev->contacts[k].ncand) continue;
-        ContactKernel<<<p.g_contact[k], BS_C, 0, st>>>(S, skip, all.c[k], base, dev->fext, dev->red, p.off_cf[k], p.off_cp[k], p.g_contact[k]);
-        RC_CUDA_LAUNCHED("ContactKernel");
+        const DevContact &c = dev->contacts[k];
+        const DevBody &db = dev->hbodies[c.body];
+        ContactArgs &a = all.c[k];
+        a.par = c.par, a.phase = CUDA_PHASE_CONTACT0 + (int)k, a.ncand = c.ncand;
+        a.cand_particle = c.cand_particle, a.cand_start = c.cand_start, a.cand_face = c.cand_face, a.quad = c.quad;
+        a.face_min_mass = c.face_min_mass, a.rec_face = c.rec_face, a.rec = c.rec, a.bx = db.fb.x, a.bv = db.fb.v;
+        all.block0[k] = p.cw_block0[k], all.off_cf[k] = p.off_cf[k], all.off_cp[k] = p.off_cp[k], all.g[k] = p.g_contact[k];
+      }
+      if (p.contact_fused && p.g_cwork) {
+        ContactAllKernel<<<p.g_cwork, BS_C, 0, st>>>(S, skip, p.cw_blocks, all, base, dev->fext, dev->red);
+        RC_CUDA_LAUNCHED("ContactAllKernel");
+      } else {
+        for (size_t k = 0; k < dev->contacts.size(); ++k) {
+          if (!dev->contacts[k].ncand) continue;
+          ContactKernel<<<p.g_contact[k], BS_C, 0, st>>>(S, skip, all.c[k], base, dev->fext, dev->red, p.off_cf[k], p.off_cp[k], p.g_contact[k]);
+          RC_CUDA_LAUNCHED("ContactKernel");
+        }
       }
     }
+    if (Mark(dev, 3)) return 1;
+    if (part == 1) return EnqueueMidSums(dev);
   }
-  if (Mark(dev, 3)) return 1;
   // ---- bond
   BondArgs ba;
   std::memset(&ba, 0, sizeof(ba));
@@ -761,8 +849,10 @@ int EnqueueStep(CudaDev *dev)
     ba.law = b.law, ba.nb = b.nb, ba.node = b.node, ba.nbr_start = b.nbr_start, ba.nbr = b.nbr;
     ba.t = b.t, ba.area = b.area, ba.k_perp = b.k_perp, ba.c_perp = b.c_perp, ba.w = b.w, ba.hist = b.hist, ba.F = b.F;
     ba.bx = db.fb.x, ba.bX0 = db.fb.X0, ba.bv = db.fb.v;
+    ba.share = dev->body_share;
     if (p.g_bond) {
-      BondNodeKernel<<<p.g_bond, BS_B, 0, st>>>(S, skip, ba, base, dev->red, p.off_bf, p.g_bond);
+      const double *uv = part == 2 ? dev->mid + dev->mid_uv0 : nullptr; // several ranks: summed over ranks
+      BondNodeKernel<<<p.g_bond, BS_B, 0, st>>>(S, skip, ba, base, uv, dev->red, p.off_bf, p.g_bond);
       RC_CUDA_LAUNCHED("BondNodeKernel");
     }
     if (p.g_bondp) {
@@ -779,7 +869,7 @@ int EnqueueStep(CudaDev *dev)
     M.as_r = sph.as_eps > 0.0 ? dev->bufB : nullptr;
     M.acc = dev->acc;
     M.fext = dev->fext;
-    MomentumPrepKernel<<<p.g_p256, BS_P, 0, st>>>(S, skip, sph, M);
+    MomentumPrepKernel<<<p.g_p256t, BS_P, 0, st>>>(S, skip, sph, M);
     RC_CUDA_LAUNCHED("MomentumPrepKernel");
     const int asm_mode = !(sph.as_eps > 0.0) ? SPH_AS_OFF : (sph.as_n == 4.0 ? SPH_AS_N4 : SPH_AS_POW);
     const MomentumLaunch ml{p.g_mom, st, S, skip, sph, kc, inv_w_dp, M, nb, dev->red, p.off_av, p.off_as};
@@ -810,7 +900,8 @@ int EnqueueStep(CudaDev *dev)
   for (int b = 0; b < dev->nbody; ++b) na.block0[b] = dev->node_block0[b];
   for (size_t k = 0; k < dev->contacts.size(); ++k) {
     const DevContact &c = dev->contacts[k];
-    na.c[k] = NodeContact{c.node_start, c.node_entry, c.rec_face, c.rec, c.xn_build};
+    const double *cf = part == 2 ? dev->mid + 3 * (size_t)dev->mid_cf0[k] : nullptr; // several ranks: summed over ranks
+    na.c[k] = NodeContact{c.node_start, c.node_entry, c.rec_face, c.rec, c.xn_build, cf};
   }
   na.bond_of_node = dev->bond.bond_of_node, na.bond_F = dev->bond.F, na.g = su.gravity;
   if (dev->n_node_blocks) {
@@ -840,6 +931,7 @@ int EnqueueStep(CudaDev *dev)
   fa.ncontact = (int)dev->contacts.size(), fa.nbody = dev->nbody, fa.bond = dev->bond.on, fa.bond_body = dev->bond.body;
   for (size_t k = 0; k < dev->contacts.size(); ++k) fa.cbody[k] = dev->contacts[k].body, fa.cmargin[k] = dev->contacts[k].par.margin;
   fa.skin = su.nl_skin;
+  fa.share = dev->body_share;
   FinalizeKernel<<<1, BS_FIN, 0, st>>>(S, skip, dev->red, dev->ranges, fa);
   RC_CUDA_LAUNCHED("FinalizeKernel");
   if (Mark(dev, 8)) return 1;
@@ -849,6 +941,7 @@ int EnqueueStep(CudaDev *dev)
 
 int CudaDevStep(CudaDev *dev)
 {
+  if (dev->mpi) return CudaDevFailMsg(dev, "CUDA backend: several ranks step with CudaDevStepPart1 / CudaDevStepPart2");
   if (!dev->plan.valid && CudaDevPlan(dev)) return 1;
   if (!dev->nl_indices) return CudaDevFailMsg(dev, "CUDA backend: the neighbour lists were not built");
   if (dev->use_graph) {
@@ -857,7 +950,7 @@ int CudaDevStep(CudaDev *dev)
       if (dev->graph) cudaGraphDestroy(dev->graph);
       dev->exec = nullptr, dev->graph = nullptr;
       RC_CUDA(cudaStreamBeginCapture(dev->stream, cudaStreamCaptureModeThreadLocal));
-      const int rc = EnqueueStep(dev);
+      const int rc = EnqueueStep(dev, 0);
       cudaGraph_t g = nullptr;
       const cudaError_t e = cudaStreamEndCapture(dev->stream, &g);
       if (rc) {
@@ -872,18 +965,29 @@ int CudaDevStep(CudaDev *dev)
     RC_CUDA(cudaGraphLaunch(dev->exec, dev->stream));
     return 0;
   }
-  if (EnqueueStep(dev)) return 1;
-  if (dev->timing.on) {
-    RC_CUDA(cudaEventSynchronize(dev->timing.ev[N_TIMING]));
-    if (dev->timing.ms.size() != (size_t)N_TIMING) dev->timing.ms.assign(N_TIMING, 0.0);
-    for (int k = 0; k < N_TIMING; ++k) {
-      float ms = 0.0f;
-      RC_CUDA(cudaEventElapsedTime(&ms, dev->timing.ev[k], dev->timing.ev[k + 1]));
-      dev->timing.ms[k] += ms;
-    }
-    dev->timing.steps++;
-  }
+  if (EnqueueStep(dev, 0)) return 1;
+  return AddTimings(dev);
+}
+
+int CudaDevStepPart1(CudaDev *dev, std::vector<double> *mid)
+{
+  if (!dev->mpi) return CudaDevFailMsg(dev, "CUDA backend: CudaDevStepPart1 needs several ranks");
+  if (!dev->plan.valid && CudaDevPlan(dev)) return 1;
+  if (!dev->nl_indices) return CudaDevFailMsg(dev, "CUDA backend: the neighbour lists were not built");
+  if (EnqueueStep(dev, 1)) return 1;
+  mid->resize(dev->mid_n);
+  if (dev->mid_n) RC_CUDA(cudaMemcpyAsync(mid->data(), dev->mid, dev->mid_n * sizeof(double), cudaMemcpyDeviceToHost, dev->stream));
+  RC_CUDA(cudaStreamSynchronize(dev->stream));
   return 0;
+}
+
+int CudaDevStepPart2(CudaDev *dev, const std::vector<double> &mid)
+{
+  if ((int)mid.size() != dev->mid_n) return CudaDevFailMsg(dev, "CUDA backend: mid-step block of %zu doubles, expected %d", mid.size(), dev->mid_n);
+  // the host buffer is copied before the call returns (pageable memory), and the stream orders it before the kernels
+  if (dev->mid_n) RC_CUDA(cudaMemcpyAsync(dev->mid, mid.data(), dev->mid_n * sizeof(double), cudaMemcpyHostToDevice, dev->stream));
+  if (EnqueueStep(dev, 2)) return 1;
+  return AddTimings(dev);
 }
 
 int CudaDevTimings(CudaDev *dev, std::vector<const char *> *names, std::vector<double> *ms, long long *steps)

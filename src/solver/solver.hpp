@@ -48,7 +48,7 @@ struct SolverSettings {
 };
 
 // Where the step runs (-backend): the host loops, or the CUDA backend
-// (backend/cuda_backend.hpp), which keeps its state on one GPU.
+// (backend/cuda_backend.hpp), which keeps its state on one GPU per rank.
 enum SolverBackend : int { SOLVER_BACKEND_HOST = 0, SOLVER_BACKEND_CUDA = 1 };
 
 struct BodyState {

@@ -29,7 +29,7 @@ PetscErrorCode SolverSettingsFromOptions(SolverSettings *s)
     // CUDA backend: -backend (its own -cuda_* options are read by CudaBackendSetup)
     static const char *const backends[] = {"host", "cuda"};
     PetscInt backend = s->backend;
-    PetscCall(PetscOptionsEList("-backend", "Where the step runs: host (CPU) or cuda (one GPU)", "", backends, 2, backends[backend], &backend,
+    PetscCall(PetscOptionsEList("-backend", "Where the step runs: host (CPU) or cuda (one GPU per rank)", "", backends, 2, backends[backend], &backend,
                                 nullptr));
     s->backend = (int)backend;
   }
