@@ -4,7 +4,8 @@ particle-steps (no particle lost or doubled), and every column within `tol`
 of the other relative to its largest magnitude (energies relative to the
 system's total energy: a column that is still tiny, such as the artificial-
 stress work in the first steps of contact, would otherwise compare its
-round-off with itself).
+round-off with itself; energy_error, already a fraction of that energy, in
+absolute terms).
 
 usage: compare_histories.py DIR_A DIR_B [TOL]   (exit 1 with the worst column above TOL)
 """
@@ -26,7 +27,9 @@ def main(a_dir, b_dir, tol):
     worst, name = 0.0, ""
     e_total = max(abs(float(r[a[0].index("total_energy_J")])) for r in a[1:])
     for k, (ca, cb) in enumerate(zip(*cols)):
-        scale = max(max(abs(v) for v in ca), e_total if a[0][k].endswith("_J") else 0.0, 1e-300)
+        # energy_error is already a fraction of the energy scale: compared as it is
+        floor = e_total if a[0][k].endswith("_J") else 1.0 if a[0][k] == "energy_error" else 0.0
+        scale = max(max(abs(v) for v in ca), floor, 1e-300)
         d = max(abs(x - y) for x, y in zip(ca, cb)) / scale
         if d > worst:
             worst, name = d, a[0][k]

@@ -23,7 +23,7 @@ read -r -a mpiexec <<< "${MPIEXEC:-mpiexec}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 [ -x "$rc" ] || { echo "cuda_mpi_parity: no rcimpact at '$rc' (pass BIN_DIR or set RCIMPACT)"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-base=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -history_interval 2e-6 -field_interval 0)
+base=(-options_file tests/case/coarse_elastic.opts -impactor_head flat -impact_velocity 3 -history_interval 2e-6 -field_interval 0)
 cuda=(-backend cuda -sph_skin 0.005)
 
 # One step on one rank tells whether this build and machine run CUDA at all.

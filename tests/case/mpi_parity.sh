@@ -10,7 +10,7 @@ bin=$1
 py=${2:-/usr/bin/python3}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-base=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -history_interval 2e-6 -field_interval 0)
+base=(-options_file tests/case/coarse_elastic.opts -impactor_head flat -impact_velocity 3 -history_interval 2e-6 -field_interval 0)
 run() { # name ranks args...
   local name=$1 n=$2; shift 2
   mpiexec -n "$n" "$bin/rcimpact" "$@" -output_dir "$tmp/$name" > "$tmp/$name.log" 2>&1 || { cat "$tmp/$name.log"; exit 1; }
