@@ -198,7 +198,9 @@ PetscErrorCode SolverRun(Solver *s)
       }
     }
     if (s->t >= s->next_history * (1 - 1e-9)) {
+      PetscCall(PetscLogEventBegin(s->ev_records, 0, 0, 0, 0));
       PetscCall(SolverRecordHistory(s));
+      PetscCall(PetscLogEventEnd(s->ev_records, 0, 0, 0, 0));
       s->next_history += c->history_interval;
       if (!(std::fabs(s->energy_error) <= s->set.energy_error_max)) {
         char buf[256];
@@ -209,7 +211,9 @@ PetscErrorCode SolverRun(Solver *s)
         break;
       }
     }
+    PetscCall(PetscLogEventBegin(s->ev_records, 0, 0, 0, 0));
     PetscCall(SolverRecordersStep(s)); // sections, regional energy, fragments at -fragment_times
+    PetscCall(PetscLogEventEnd(s->ev_records, 0, 0, 0, 0));
     // the last frame is written after the loop, with the fragment finder's labels
     if (!last && s->t >= s->next_field * (1 - 1e-9)) {
       PetscCall(SolverWriteFields(s));

@@ -124,6 +124,7 @@ struct Solver {
   SolverMpi mpi; // ranks, slab, ghosts (halo.hpp)
 
   PetscLogEvent ev_neighbors, ev_rates, ev_stress, ev_momentum, ev_contact, ev_bond, ev_fem, ev_integrate, ev_output;
+  PetscLogEvent ev_reduce, ev_records; // body-force sum over ranks; per-step history and recorders
 
   // CUDA backend state (backend/cuda_backend.cpp) while -backend cuda runs; null otherwise.
   void *cuda = nullptr;

@@ -169,6 +169,8 @@ PetscErrorCode SolverCreate(Model *m, Solver *s)
   PetscCall(PetscLogEventRegister("RcFemForce", DM_CLASSID, &s->ev_fem));
   PetscCall(PetscLogEventRegister("RcIntegrate", DM_CLASSID, &s->ev_integrate));
   PetscCall(PetscLogEventRegister("RcOutput", DM_CLASSID, &s->ev_output));
+  PetscCall(PetscLogEventRegister("RcBodyReduce", DM_CLASSID, &s->ev_reduce));
+  PetscCall(PetscLogEventRegister("RcRecords", DM_CLASSID, &s->ev_records));
 
   // ---- particles
   PetscInt n;

@@ -98,7 +98,9 @@ PetscErrorCode SolverStep(Solver *s)
     for (int d = 0; d < 3; ++d) b.interface_force[d] += res.force_on_body[d];
   }
   PetscCall(PetscLogEventEnd(s->ev_contact, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(s->ev_reduce, 0, 0, 0, 0));
   PetscCall(SolverReduceBodyForces(s)); // MPI: node forces summed over ranks (reduce.cpp)
+  PetscCall(PetscLogEventEnd(s->ev_reduce, 0, 0, 0, 0));
   if (s->has_bond) {
     PetscCall(PetscLogEventBegin(s->ev_bond, 0, 0, 0, 0));
     BodyState &cage = s->bodies[s->model->cage];
