@@ -4,13 +4,19 @@
 
 int FemInternalForce(FemBody &body, double dt, double *internal_power, double *hourglass_power, int *bad_element)
 {
+  return FemInternalForceRange(body, 0, body.ne, dt, internal_power, hourglass_power, bad_element);
+}
+
+int FemInternalForceRange(FemBody &body, int e_begin, int e_end, double dt, double *internal_power, double *hourglass_power,
+                          int *bad_element)
+{
   int status = RC_STATUS_OK, bad = -1;
   double p_int = 0.0, p_hg = 0.0;
   // Without hourglass storage there is no stiffness-form memory: run without it.
   FemMaterial mat = body.mat;
   double hg_none[12] = {0};
   if (!body.hg) mat.hg_coef = 0.0;
-  for (int e = 0; e < body.ne; ++e) {
+  for (int e = e_begin; e < e_end; ++e) {
     const int *c = &body.conn[8 * e];
     double xe[24], ve[24], fe[24];
     for (int I = 0; I < 8; ++I)

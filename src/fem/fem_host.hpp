@@ -20,6 +20,9 @@
 // Returns RcStatus flags OR-ed over the elements; *bad_element (may be null)
 // gets the first element that set a flag (inverted: volume <= 0, or NaN), else -1.
 int FemInternalForce(FemBody &body, double dt, double *internal_power, double *hourglass_power, int *bad_element = nullptr);
+// The same for the elements [e_begin, e_end) only (MPI: each rank its share).
+int FemInternalForceRange(FemBody &body, int e_begin, int e_end, double dt, double *internal_power, double *hourglass_power,
+                          int *bad_element = nullptr);
 
 // Smallest element stable step over the body at its current coordinates
 // (Hex8StableDt: 2/omega_max from an element eigenvalue bound, exact for a

@@ -228,6 +228,7 @@ PetscErrorCode SolverCheckpointWrite(Solver *s)
   PetscCall(HistoryFlush(&s->regions.out));
   PetscCall(HistoryFlush(&s->fragments.out));
   if (s->sections.on) PetscCall(SectionRecorderWrite(s, false)); // the rows so far, as sections.h5.part
+  PetscCall(SolverSyncBodyElements(s)); // MPI: element states from the ranks that step them
   PetscCall(PetscViewerHDF5Open(PETSC_COMM_WORLD, (path + ".tmp").c_str(), FILE_MODE_WRITE, &viewer));
   PetscCall(CkptAll(s, viewer, true));
   PetscCall(PetscViewerDestroy(&viewer));

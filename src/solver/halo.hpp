@@ -110,6 +110,16 @@ PetscErrorCode SolverParticlesChanged(Solver *s);
 // Midspan bottom-fibre particles among the owned ones (recorders).
 void SolverMarkMidspan(Solver *s);
 
+// Elements each rank steps (BodyState::own_begin/own_end): with the host
+// backend a contiguous share of every body's elements per rank (the partial
+// internal forces are summed with the interface forces), with the CUDA
+// backend all of them on every rank, counted by rank 0 in the recorders.
+void SolverBodyOwnership(Solver *s);
+// Host backend on several ranks: gathers every body's element state (stress,
+// eps_p, hg, regional work) from the ranks that step it, so every rank holds
+// all of it (before field output and checkpoints). No-op otherwise.
+PetscErrorCode SolverSyncBodyElements(Solver *s);
+
 // Sums the partial interface forces on the body nodes (b.f, and
 // interface_force) over ranks.
 PetscErrorCode SolverReduceBodyForces(Solver *s);

@@ -122,6 +122,7 @@ PetscErrorCode SolverWriteFields(Solver *s)
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(s->ev_output, 0, 0, 0, 0));
   PetscCall(SolverSyncToModel(s));
+  PetscCall(SolverSyncBodyElements(s)); // MPI: element states from the ranks that step them
   std::vector<BodyFieldView> views;
   for (const BodyState &b : s->bodies) views.push_back({b.body, b.x.data(), b.v.data(), b.stress.data(), b.eps_p.data()});
   // the fragment finder's labels when it ran at this time (always for the last frame)

@@ -51,6 +51,46 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
   PetscFunctionReturn(0);
 }
 
+void SolverBodyOwnership(Solver *s)
+{
+  const SolverMpi &m = s->mpi;
+  const bool split = s->set.backend != SOLVER_BACKEND_CUDA;
+  for (BodyState &b : s->bodies) {
+    const long long ne = b.fb.ne;
+    b.own_begin = split ? (int)(ne * m.rank / m.size) : 0;
+    b.own_end = split ? (int)(ne * (m.rank + 1) / m.size) : (m.rank == 0 ? (int)ne : 0);
+  }
+}
+
+PetscErrorCode SolverSyncBodyElements(Solver *s)
+{
+  PetscFunctionBeginUser;
+  if (s->mpi.size == 1 || s->set.backend == SOLVER_BACKEND_CUDA) PetscFunctionReturn(0);
+  const double t0 = Wall();
+  // The owners' values, zeros elsewhere, summed: one message for all bodies.
+  std::vector<double> buf;
+  for (const BodyState &b : s->bodies) {
+    const std::vector<double> *arr[] = {&b.stress, &b.eps_p, &b.hg, &b.work};
+    for (const std::vector<double> *a : arr) {
+      if (a->empty()) continue;
+      const size_t per = a->size() / (size_t)b.fb.ne, k0 = buf.size();
+      buf.resize(k0 + a->size(), 0.0);
+      std::copy(a->begin() + per * b.own_begin, a->begin() + per * b.own_end, buf.begin() + k0 + per * b.own_begin);
+    }
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  size_t k = 0;
+  for (BodyState &b : s->bodies) {
+    std::vector<double> *arr[] = {&b.stress, &b.eps_p, &b.hg, &b.work};
+    for (std::vector<double> *a : arr) {
+      std::copy(buf.begin() + k, buf.begin() + k + a->size(), a->begin());
+      k += a->size();
+    }
+  }
+  s->mpi.t_body_reduce += Wall() - t0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SolverEnergiesGlobal(const Solver *s, Energies *e)
 {
   PetscFunctionBeginUser;

@@ -82,8 +82,9 @@ PetscErrorCode RegionRecorderRecord(Solver *s)
   if (s->model->cage >= 0) {
     BodyState &b = s->bodies[s->model->cage];
     double dc[4] = {0.0, 0.0, 0.0, 0.0};
-    RegionTakeWorkCells((int)b.work.size(), b.work.data(), r.cell_left.data(), dc, dc + 2);
-    for (int k = 0; k < 4; ++k) dE[k] += s->mpi.body_share * dc[k]; // MPI: the replicated cage counted once
+    // MPI: each cell on the one rank that counts it (SolverBodyOwnership)
+    if (!b.work.empty()) RegionTakeWorkCells(b.own_end - b.own_begin, b.work.data() + b.own_begin, r.cell_left.data() + b.own_begin, dc, dc + 2);
+    for (int k = 0; k < 4; ++k) dE[k] += dc[k];
   }
   if (s->mpi.size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dE, 4, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
   r.E[0] += dE[0], r.E[1] += dE[1];

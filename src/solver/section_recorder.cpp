@@ -226,10 +226,11 @@ PetscErrorCode SectionRecorderRecord(Solver *s)
       Sk[S_FZ] += suf[0], Sk[S_FX] += suf[1], Sk[S_ZFX] += suf[2], Sk[S_XFZ] += suf[3];
     }
   }
-  if (s->mpi.rank == 0 && s->model->cage >= 0) { // MPI: the replicated cage counted once
+  if (s->model->cage >= 0) { // MPI: each cell on the one rank that counts it (SolverBodyOwnership)
     const BodyState &b = s->bodies[s->model->cage];
     const int *conn = b.body->mesh.conn.data();
     for (int e : r.cells) {
+      if (e < b.own_begin || e >= b.own_end) continue;
       double lo = HUGE_VAL, hi = -HUGE_VAL, z = 0.0;
       for (int I = 0; I < 8; ++I) {
         const double *xn = &b.x[3 * (size_t)conn[8 * e + I]];

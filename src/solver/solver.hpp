@@ -60,6 +60,11 @@ struct BodyState {
   FemBody fb{};
   // Sums of the interface forces on this body at the last step (N).
   double interface_force[3] = {0, 0, 0};
+  // Elements this rank steps and counts in the recorders, [own_begin, own_end)
+  // (halo.hpp, SolverBodyOwnership): the host backend splits each body's
+  // elements over the ranks; the CUDA backend steps them all on every rank
+  // and rank 0 counts them.
+  int own_begin = 0, own_end = 0;
 };
 
 // Cumulative energies (J).

@@ -239,6 +239,7 @@ PetscErrorCode SolverCreate(Model *m, Solver *s)
     for (const Hex8Face &f : faces) b.quads.insert(b.quads.end(), f.node, f.node + 4);
     PointBody(b);
   }
+  SolverBodyOwnership(s); // MPI: the elements each rank steps (reduce.cpp)
   PetscCall(SolverRecordersSetup(s)); // sections, regional energy, fragments
   PetscFunctionReturn(0);
 }

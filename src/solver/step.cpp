@@ -98,6 +98,19 @@ PetscErrorCode SolverStep(Solver *s)
     for (int d = 0; d < 3; ++d) b.interface_force[d] += res.force_on_body[d];
   }
   PetscCall(PetscLogEventEnd(s->ev_contact, 0, 0, 0, 0));
+  // ---- Hex8 internal forces (stress to t^n; they need only the nodes' x^n
+  // and v^{n-1/2}). MPI: each rank its share of every body's elements, so the
+  // partial node forces join the interface forces in the one sum below.
+  PetscCall(PetscLogEventBegin(s->ev_fem, 0, 0, 0, 0));
+  for (BodyState &b : s->bodies) {
+    double ipw = 0, hpw = 0;
+    int bad = -1;
+    status = FemInternalForceRange(b.fb, b.own_begin, b.own_end, dts, &ipw, &hpw, &bad);
+    PetscCall(CheckStatus(s, status, (b.body->name + " element").c_str(), bad));
+    s->e.internal += dts * ipw; // each element on one rank: SolverEnergiesGlobal sums
+    s->e.hourglass += dts * hpw;
+  }
+  PetscCall(PetscLogEventEnd(s->ev_fem, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(s->ev_reduce, 0, 0, 0, 0));
   PetscCall(SolverReduceBodyForces(s)); // MPI: node forces summed over ranks (reduce.cpp)
   PetscCall(PetscLogEventEnd(s->ev_reduce, 0, 0, 0, 0));
@@ -122,18 +135,6 @@ PetscErrorCode SolverStep(Solver *s)
   s->e.av += dtv * av_pw;
   s->e.as += dtv * as_pw;
   PetscCall(PetscLogEventEnd(s->ev_momentum, 0, 0, 0, 0));
-
-  // ---- Hex8 internal forces (stress to t^n)
-  PetscCall(PetscLogEventBegin(s->ev_fem, 0, 0, 0, 0));
-  for (BodyState &b : s->bodies) {
-    double ipw = 0, hpw = 0;
-    int bad = -1;
-    status = FemInternalForce(b.fb, dts, &ipw, &hpw, &bad);
-    PetscCall(CheckStatus(s, status, (b.body->name + " element").c_str(), bad));
-    s->e.internal += s->mpi.body_share * dts * ipw; // MPI: replicated bodies counted once
-    s->e.hourglass += s->mpi.body_share * dts * hpw;
-  }
-  PetscCall(PetscLogEventEnd(s->ev_fem, 0, 0, 0, 0));
 
   // ---- integrate: v^{n+1/2}, x^{n+1}; work of gravity F.dx
   PetscCall(PetscLogEventBegin(s->ev_integrate, 0, 0, 0, 0));
