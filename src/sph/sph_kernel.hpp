@@ -46,35 +46,7 @@ RC_HDI SphKernelConsts SphKernelSetup(int kernel, double h)
   return k;
 }
 
-// W and F together (the pair loops need both and share the powers), for a
-// kernel known at compile time (the pair loops are instantiated per kernel).
-// No branches (selects only): (.)_+ clamps make W = F = 0 beyond 2h, so pairs
-// of the list skin cost no misprediction and the loops can be vectorised.
-// T is double here and on the device; the host SIMD loops
-// (sph_host_cluster.cpp) pass GCC vectors of doubles and get, lane by lane,
-// the same arithmetic.
-template <int KERNEL, class T>
-RC_HDI void SphKernelEvalV(const SphKernelConsts &k, T r, T *W, T *F)
-{
-  const T q = r * k.hinv;
-  if (KERNEL == SPH_KERNEL_CUBIC_SPLINE) {
-    // W = cw ((2-q)_+^3 / 4 - (1-q)_+^3), the two pieces in one formula; F by
-    // selects between expressions that are safe everywhere (no division by q < 1)
-    const T a = 2.0 - q, b = 1.0 - q;
-    const T t2 = a > 0.0 ? a : 0.0, t1 = b > 0.0 ? b : 0.0;
-    *W = k.cw * (0.25 * t2 * t2 * t2 - t1 * t1 * t1);
-    const T qs = q > 1.0 ? q : 1.0;
-    *F = q < 1.0 ? k.cf * (-3.0 + 2.25 * q) : -k.cf * 0.75 * t2 * t2 / qs;
-    return;
-  }
-  const T t0 = 1.0 - 0.5 * q;
-  const T t = t0 > 0.0 ? t0 : 0.0; // not fmax: gcc calls libm for it (NaN rules), spilling every register
-  const T t3 = t * t * t;
-  *W = k.cw * t3 * t * (2.0 * q + 1.0);
-  *F = k.cf * t3;
-}
-
-// The same with W scaled by a constant, f = c W (c = 1 / W(spacing) in the
+// W scaled by a constant, f = c W (c = 1 / W(spacing) in the
 // artificial stress), c folded into the normalisation: cwc = c cw. Fewer
 // multiplies than W * c (Wendland: t^4 (2 cwc q + cwc)); the same to round-off.
 template <int KERNEL, class T>
@@ -82,6 +54,8 @@ RC_HDI void SphKernelEvalScaledV(const SphKernelConsts &k, double cwc, T r, T *f
 {
   const T q = r * k.hinv;
   if (KERNEL == SPH_KERNEL_CUBIC_SPLINE) {
+    // W = cw ((2-q)_+^3 / 4 - (1-q)_+^3), the two pieces in one formula; F by
+    // selects between expressions that are safe everywhere (no division by q < 1)
     const T a = 2.0 - q, b = 1.0 - q;
     const T t2 = a > 0.0 ? a : 0.0, t1 = b > 0.0 ? b : 0.0;
     *f = cwc * (0.25 * t2 * t2 * t2 - t1 * t1 * t1);
@@ -95,6 +69,30 @@ RC_HDI void SphKernelEvalScaledV(const SphKernelConsts &k, double cwc, T r, T *f
   const T t = t0 > 0.0 ? t0 : 0.0;
   const T t3 = t * t * t;
   *f = (t3 * t) * (r * (4.0 * cwc * hh) + cwc);
+  *F = k.cf * t3;
+}
+
+// W and F together (the pair loops need both and share the powers), for a
+// kernel known at compile time (the pair loops are instantiated per kernel).
+// No branches (selects only): (.)_+ clamps make W = F = 0 beyond 2h, so pairs
+// of the list skin cost no misprediction and the loops can be vectorised.
+// T is double here and on the device; the host SIMD loops
+// (sph_host_cluster.cpp) pass GCC vectors of doubles and get, lane by lane,
+// the same arithmetic.
+template <int KERNEL, class T>
+RC_HDI void SphKernelEvalV(const SphKernelConsts &k, T r, T *W, T *F)
+{
+  if (KERNEL == SPH_KERNEL_CUBIC_SPLINE) {
+    // SphKernelEvalScaledV's cubic branch with the kernel's own normalisation:
+    // the same arithmetic
+    SphKernelEvalScaledV<KERNEL, T>(k, k.cw, r, W, F);
+    return;
+  }
+  const T q = r * k.hinv;
+  const T t0 = 1.0 - 0.5 * q;
+  const T t = t0 > 0.0 ? t0 : 0.0; // not fmax: gcc calls libm for it (NaN rules), spilling every register
+  const T t3 = t * t * t;
+  *W = k.cw * t3 * t * (2.0 * q + 1.0);
   *F = k.cf * t3;
 }
 
