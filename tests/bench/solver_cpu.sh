@@ -3,13 +3,28 @@
 # backend, one rank): runs a fixed number of steps and prints a table of
 # particle-steps per second (per core = per rank) and the time per phase
 # from -log_view. Usage: tests/bench/solver_cpu.sh [BUILD_DIR] [STEPS] [concrete_model]
+# The run is repeated REPEAT times (default 3) and the fastest is shown, with
+# the range of all of them: on a shared machine a burst of other work spoils
+# one repeat, not the figure (as tests/bench/mpi.sh does).
 set -euo pipefail
-build=${1:-build}; steps=${2:-600}; model=${3:-elastic}
+build=${1:-build}; steps=${2:-600}; model=${3:-elastic}; repeat=${REPEAT:-3}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 extra=()
 [ "$model" = elastic ] && extra=(-concrete_model elastic -concrete_E 30.3e9)
-"$build/rcimpact" -options_file options/quickstart.opts "${extra[@]}" -output_dir "$tmp/run" -max_steps "$steps" \
-    -field_interval 0 -log_view ascii:"$tmp/log.txt" > "$tmp/out.txt"
+for r in $(seq 1 "$repeat"); do
+  "$build/rcimpact" -options_file options/quickstart.opts "${extra[@]}" -output_dir "$tmp/run$r" -max_steps "$steps" \
+      -field_interval 0 -log_view ascii:"$tmp/log$r.txt" > "$tmp/out$r.txt"
+done
+best=$(/usr/bin/python3 - "$tmp" "$repeat" <<'PY'
+import json, sys
+d, n = sys.argv[1], int(sys.argv[2])
+ps = [json.load(open(f"{d}/run{r}/run.json"))["particle_steps_per_s"] for r in range(1, n + 1)]
+print(1 + max(range(n), key=lambda k: ps[k]), f"{min(ps):.3e}", f"{max(ps):.3e}")
+PY
+)
+read -r b lo hi <<< "$best"
+mv "$tmp/run$b" "$tmp/run"; mv "$tmp/log$b.txt" "$tmp/log.txt"
+echo "solver_cpu: best of $repeat runs; all within $lo .. $hi particle-steps/s"
 /usr/bin/python3 - "$tmp" "$model" <<'PY'
 import json, re, sys, os
 d, model = sys.argv[1], sys.argv[2]
