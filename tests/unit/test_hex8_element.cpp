@@ -389,3 +389,44 @@ TEST_CASE("FemInternalForce reports an inverted element by index", "[hex8]")
   REQUIRE((st & RC_STATUS_INVERTED) != 0);
   REQUIRE(bad == 2);
 }
+
+// MPI splits a body's elements over the ranks (SolverBodyOwnership): the
+// element ranges together must give the whole-body forces, powers and states.
+TEST_CASE("Hex8 internal forces over element ranges add up to the whole body", "[hex8]")
+{
+  TestBody whole, split;
+  BlockMesh(4, 2, 3, 0.4, 0.2, 0.3, whole);
+  unsigned seed = 5;
+  for (double &c : whole.X0) c += 0.01 * Rand(seed);
+  split.X0 = whole.X0, split.conn = whole.conn;
+  whole.Bind(SteelJ2Mat(0.1)), split.Bind(SteelJ2Mat(0.1));
+  const int nn = whole.body.nn, ne = whole.body.ne;
+  for (int k = 0; k < 3 * nn; ++k) whole.v[k] = split.v[k] = 40.0 * Rand(seed); // yields within a few steps
+  const double dt = 2e-7;
+  double p_whole = 0, h_whole = 0, p_split = 0, h_split = 0;
+  for (int step = 0; step < 20; ++step) {
+    for (int k = 0; k < 3 * nn; ++k) whole.x[k] += dt * whole.v[k], split.x[k] += dt * split.v[k];
+    std::fill(whole.f.begin(), whole.f.end(), 0.0), std::fill(split.f.begin(), split.f.end(), 0.0);
+    double pi, ph;
+    REQUIRE(FemInternalForce(whole.body, dt, &pi, &ph) == RC_STATUS_OK);
+    p_whole += pi, h_whole += ph;
+    const int cuts[4] = {0, 7, 13, ne}; // three "ranks", uneven shares
+    for (int r = 0; r < 3; ++r) {
+      REQUIRE(FemInternalForceRange(split.body, cuts[r], cuts[r + 1], dt, &pi, &ph) == RC_STATUS_OK);
+      p_split += pi, h_split += ph;
+    }
+    double fmax = 0;
+    for (int k = 0; k < 3 * nn; ++k) fmax = std::max(fmax, std::fabs(whole.f[k]));
+    REQUIRE(fmax > 0);
+    for (int k = 0; k < 3 * nn; ++k) REQUIRE(std::fabs(whole.f[k] - split.f[k]) <= 1e-12 * fmax);
+  }
+  REQUIRE(p_split == Approx(p_whole).epsilon(1e-12));
+  REQUIRE(h_split == Approx(h_whole).epsilon(1e-12).margin(1e-30));
+  double ep_max = 0;
+  for (int e = 0; e < ne; ++e) {
+    ep_max = std::max(ep_max, whole.eps_p[e]);
+    REQUIRE(split.eps_p[e] == whole.eps_p[e]); // each element's update is the same arithmetic
+    for (int k = 0; k < 6; ++k) REQUIRE(split.stress[6 * e + k] == whole.stress[6 * e + k]);
+  }
+  REQUIRE(ep_max > 0); // the J2 return was exercised
+}
