@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The solver refuses a time step above the stable limit before writing
 # anything, and stops a diverging run with a message naming step and time,
-# leaving the last fields for inspection and no history.csv presented as a result.
+# leaving the last fields for inspection and no history.csv presented as a result;
+# bad solver options (unknown value, out of range) stop before any output.
 set -uo pipefail
 bin=$1
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -26,4 +27,23 @@ if [ $rc -ne 0 ] && grep -qE "step [0-9]+, t = .* (energy error|NaN|inverted)" <
 else
   echo "FAIL diverging run (rc $rc, status $status): $msg"; ls "$tmp/blow"; fails=$((fails + 1))
 fi
+# Bad solver options stop before any output, with one line naming the option.
+bad_option() { # bad_option "pattern" options...
+  local pattern=$1; shift
+  rm -rf "$tmp/opt"
+  "$bin/rcimpact" -options_file tests/case/coarse_elastic.opts -output_dir "$tmp/opt" -max_steps 1 "$@" > "$tmp/opt.log" 2>&1
+  local rc=$?
+  local msg; msg=$(grep -m1 "rcimpact: error:" "$tmp/opt.log")
+  if [ $rc -ne 0 ] && grep -qF -- "$pattern" <<< "$msg" && [ ! -e "$tmp/opt" ]; then
+    echo "ok   $*: $msg"
+  else
+    echo "FAIL $* (rc $rc): '$msg' lacks '$pattern' or output was written"; fails=$((fails + 1))
+  fi
+}
+bad_option "-backend" -backend gpu
+bad_option "-sph_kernel" -sph_kernel foo
+bad_option "-sph_crack_band" -sph_crack_band 0
+bad_option "-sph_h_factor" -sph_h_factor -1
+bad_option "-cfl" -cfl 0
+bad_option "-section_spacing" -section_spacing -0.05
 [ $fails -eq 0 ]
