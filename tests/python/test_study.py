@@ -361,6 +361,15 @@ class Cli(unittest.TestCase):
             self.assertGreater(os.path.getsize(os.path.join(out, png)), 5000, png)
         self.assertIn("missing cases", se)
 
+    @staticmethod
+    def edit_run(path, change):
+        """Rewrites the run.json at path after change(run) edits it in place."""
+        with open(path) as f:
+            run = json.load(f)
+        change(run)
+        with open(path, "w") as f:
+            json.dump(run, f)
+
     def assert_fails(self, res, fragment):
         out = os.path.join(self.tmp.name, "never")
         rc, _, se = call([res, "--out", out, "--no-figures"])
@@ -388,27 +397,15 @@ class Cli(unittest.TestCase):
     def test_case_name_mismatch_and_geometry_mismatch(self):
         res = self.copy("bad_run")
         path = os.path.join(res, "S4C45S2", "run.json")
-        with open(path) as f:
-            run = json.load(f)
-        run["model"]["case"] = "S4C45S3"
-        with open(path, "w") as f:
-            json.dump(run, f)
+        self.edit_run(path, lambda run: run["model"].update(case="S4C45S3"))
         self.assert_fails(res, "model.case is 'S4C45S3' but the folder is named S4C45S2")
-        run["model"]["case"] = "S4C45S2"
-        run["regions"]["x_impact"] = 0.45
-        with open(path, "w") as f:
-            json.dump(run, f)
+        self.edit_run(path, lambda run: (run["model"].update(case="S4C45S2"), run["regions"].update(x_impact=0.45)))
         self.assert_fails(res, "x_impact = 0.4 m, but")
 
     def test_wrong_eccentricity_for_the_name(self):
         res = self.copy("bad_level")
         os.rename(os.path.join(res, "S4C45E2"), os.path.join(res, "S4C45E3"))
-        path = os.path.join(res, "S4C45E3", "run.json")
-        with open(path) as f:
-            run = json.load(f)
-        run["model"]["case"] = "S4C45E3"
-        with open(path, "w") as f:
-            json.dump(run, f)
+        self.edit_run(os.path.join(res, "S4C45E3", "run.json"), lambda run: run["model"].update(case="S4C45E3"))
         self.assert_fails(res, "case S4C45E3 has e = 0.3000 m")
 
     def test_arguments(self):
