@@ -1,8 +1,10 @@
 // MPI side of the solver: the concrete particles are split into slabs along
 // the beam axis x (the ranks' DMDA slabs, Model::slab_lo/hi); each rank
 // integrates the particles it owns and holds ghost copies of its neighbours'
-// particles within 2h + skin of its slab faces. The Hex8 bodies are
-// replicated: every rank integrates every node on identical data, so the
+// particles within 2h + skin of its slab faces. The Hex8 nodes are
+// replicated: every rank integrates every node on identical data. With the
+// host backend each rank computes the internal forces of its share of every
+// body's elements (SolverBodyOwnership); those partial forces and the
 // interface forces on the nodes are summed over ranks before the update.
 //
 // A step (host backend), with the calls step.cpp makes:
@@ -10,17 +12,19 @@
 //                          lists are stale: migration (if a particle left its
 //                          slab), new ghost set, new lists
 //   rates, rho, stress
-//   SolverHaloMomentum     ghost refresh (rho, stress, failed, cs, ainv)
-//   contact                 (owned particles only, partial node forces)
+//   contact                (owned particles only, partial node forces)
+//   FEM                    internal forces of this rank's elements (partial)
 //   SolverReduceBodyForces sum of the node forces and interface sums over ranks
 //   bond                   SolverBondApply (stencils split by owner, the concrete
 //                          motion at each bar node summed over ranks)
-//   momentum, FEM, integrate
+//   SolverHaloMomentum     ghost refresh (rho, stress, failed, cs, ainv)
+//   momentum, integrate
 // With one rank every call reduces to the serial code path (no messages).
 //
 // Energies: Solver::e holds this rank's share (sums over owned particles and
-// local contact pairs; the replicated body terms counted on rank 0 only, by
-// SolverMpi::body_share); SolverEnergiesGlobal sums them.
+// local contact pairs; the gravity work of the replicated nodes counted on
+// rank 0 only, by SolverMpi::body_share; each element's internal and
+// hourglass energy on the rank that steps it); SolverEnergiesGlobal sums them.
 //
 // GPU (-backend cuda): one device per rank, SolverMpiDeviceIndex (the rank
 // within its node modulo the device count). The backend runs the same calls

@@ -1,5 +1,7 @@
-// Sums over ranks: interface forces on the replicated bodies, energies, the
-// contact springs' stable step; the MPI cost report (see halo.hpp).
+// Sums over ranks: node forces on the replicated bodies (interface and the
+// partial internal forces of each rank's elements), energies, the contact
+// springs' stable step; the element split itself and the gathering of the
+// element states; the MPI cost report (see halo.hpp).
 #include <petsctime.h>
 
 #include <algorithm>
