@@ -141,7 +141,7 @@ struct CudaContactPair {
 // What a download brings back (bits).
 enum : unsigned {
   CUDA_DL_BODIES = 1u << 0,    // bodies x, v (history, stable dt)
-  CUDA_DL_MIDSPAN = 1u << 1,   // x of the midspan particles (history)
+  CUDA_DL_MIDSPAN = 1u << 1,   // z and failed flag of the midspan particles (history)
   CUDA_DL_PARTICLES = 1u << 2, // particle state: x, v, rho, stress, hist, damage, failed, cs
   CUDA_DL_BODY_STATE = 1u << 3, // bodies f, stress, eps_p, hg; bond hist and F
   CUDA_DL_SCRATCH = 1u << 4,   // per-step particle arrays that survive the step: acc, fext, vol

@@ -146,7 +146,7 @@ int SetupParticles(CudaDev *dev, const CudaSetup &su)
   dev->vol = dev->fext + 3 * n;
   dev->nmid = (int)su.midspan.size();
   if (UploadVec(dev, &dev->midspan, su.midspan, "midspan particle list")) return 1;
-  if (CudaDevAllocT(dev, &dev->mid_z, su.midspan.size(), "midspan positions")) return 1;
+  if (CudaDevAllocT(dev, &dev->mid_z, 2 * su.midspan.size(), "midspan positions and failed flags")) return 1;
   // recorders: the work accumulator (regional energy) and the section particles
   if (P.work && Upload(dev, &dev->work, P.work, n, "particle stress work")) return 1;
   dev->nsec = (int)su.section_particles.size();
@@ -646,7 +646,7 @@ int CudaDevSetParticles(CudaDev *dev, const CudaParticleSet &ps)
     if (ReplaceList(dev, &dev->midspan, ps.midspan, "midspan particle list")) return 1;
     CudaDevFree(dev, dev->mid_z);
     dev->mid_z = nullptr;
-    if (CudaDevAllocT(dev, &dev->mid_z, ps.midspan.size(), "midspan positions")) return 1;
+    if (CudaDevAllocT(dev, &dev->mid_z, 2 * ps.midspan.size(), "midspan positions and failed flags")) return 1;
     dev->setup.section_particles = ps.section_particles;
     dev->nsec = (int)ps.section_particles.size();
     if (dev->nsec > no) return CudaDevFailMsg(dev, "CUDA backend: %d section particles of %d", dev->nsec, no);
@@ -676,10 +676,15 @@ int CudaDevSetParticles(CudaDev *dev, const CudaParticleSet &ps)
 
 namespace
 {
-__global__ void GatherMidspanZ(int n, const int *idx, const double *x, double *z)
+// Midspan recorder: z and the failed flag of each listed particle (2 n doubles).
+__global__ void GatherMidspanZ(int n, const int *idx, const double *x, const double *failed, double *z)
 {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
-  if (k < n) z[k] = x[3 * (size_t)idx[k] + 2];
+  if (k < n) {
+    const size_t p = idx[k];
+    z[2 * k] = x[3 * p + 2];
+    z[2 * k + 1] = failed[p];
+  }
 }
 
 // Section recorder: x[3], rho, sigma_xx, sigma_yy, sigma_zz, sigma_zx, failed
@@ -721,9 +726,9 @@ int CudaDevDownload(CudaDev *dev, unsigned what)
   } else if (what & CUDA_DL_X) {
     if (Down(dev, P.x, dev->x, 3 * n)) return 1;
   } else if (what & CUDA_DL_MIDSPAN && dev->nmid) {
-    GatherMidspanZ<<<(dev->nmid + 127) / 128, 128, 0, dev->stream>>>(dev->nmid, dev->midspan, dev->x, dev->mid_z);
+    GatherMidspanZ<<<(dev->nmid + 127) / 128, 128, 0, dev->stream>>>(dev->nmid, dev->midspan, dev->x, dev->failed, dev->mid_z);
     RC_CUDA_LAUNCHED("GatherMidspanZ");
-    z.resize(dev->nmid);
+    z.resize(2 * (size_t)dev->nmid);
     if (Down(dev, z.data(), dev->mid_z, z.size())) return 1;
   }
   if ((what & CUDA_DL_SECTIONS) && !(what & CUDA_DL_PARTICLES) && dev->nsec) {
@@ -766,7 +771,11 @@ int CudaDevDownload(CudaDev *dev, unsigned what)
     if (dev->bwork) RC_CUDA(cudaMemsetAsync(dev->bwork, 0, (size_t)dev->ne_total * sizeof(double), dev->stream));
   }
   RC_CUDA(cudaStreamSynchronize(dev->stream));
-  for (size_t k = 0; k < z.size(); ++k) P.x[3 * (size_t)su.midspan[k] + 2] = z[k];
+  for (size_t k = 0; 2 * k < z.size(); ++k) {
+    const size_t p = su.midspan[k];
+    P.x[3 * p + 2] = z[2 * k];
+    P.failed[p] = z[2 * k + 1];
+  }
   for (int k = 0; k < dev->nsec && !sec.empty(); ++k) {
     const size_t p = su.section_particles[k];
     const double *o = &sec[SEC_PACK * (size_t)k];

@@ -112,6 +112,19 @@ PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<Bod
     PetscCall(DMSwarmRestoreField(m->swarm, SWARM_STRESS, nullptr, nullptr, (void **)&S));
     PetscCall(ViewArray(p.data(), nlocal, 1, "pressure", viewer));
   }
+  const bool cscm = m->concrete.model == CONCRETE_MODEL_CSCM;
+  if (cscm) { // MAT_159's two damage branches (its history variables d_c, d_b), to tell crushing from cracking
+    double *H;
+    std::vector<double> dc(nlocal), db(nlocal);
+    PetscCall(DMSwarmGetField(m->swarm, SWARM_HIST, nullptr, nullptr, (void **)&H));
+    for (PetscInt i = 0; i < nlocal; ++i) {
+      dc[i] = H[CONCRETE_HIST_SIZE * i + CSCM_H_DC];
+      db[i] = H[CONCRETE_HIST_SIZE * i + CSCM_H_DB];
+    }
+    PetscCall(DMSwarmRestoreField(m->swarm, SWARM_HIST, nullptr, nullptr, (void **)&H));
+    PetscCall(ViewArray(dc.data(), nlocal, 1, "damage_ductile", viewer));
+    PetscCall(ViewArray(db.data(), nlocal, 1, "damage_brittle", viewer));
+  }
   if (fragment) PetscCall(ViewArray(fragment, nlocal, 1, "fragment", viewer));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "time_s", PETSC_REAL, &time));
@@ -175,6 +188,9 @@ PetscErrorCode FieldsWriteFrame(FieldSeries *fs, Model *m, const std::vector<Bod
          << Attribute("mass", "Scalar", "Node", DataItem(pf, "/particles/mass", n, 1))
          << Attribute("side", "Scalar", "Node", DataItem(pf, "/particles/side", n, 1))
          << Attribute("id", "Scalar", "Node", DataItem(pf, "/particles/id", n, 1));
+      if (cscm)
+        px << Attribute("damage_ductile", "Scalar", "Node", DataItem(pf, "/particles/damage_ductile", n, 1))
+           << Attribute("damage_brittle", "Scalar", "Node", DataItem(pf, "/particles/damage_brittle", n, 1));
       if (fs->has_fragment[f]) px << Attribute("fragment", "Scalar", "Node", DataItem(pf, "/particles/fragment", n, 1));
       px << "   </Grid>\n";
       bx << "   <Grid Name=\"frame_" << f << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n    <Time Value=\""

@@ -312,8 +312,9 @@ void SolverMarkMidspan(Solver *s)
 {
   const Model *m = s->model;
   s->midspan_particles.clear();
+  const double w = std::fmax(s->set.midspan_window, 0.5 * m->lattice.spacing[0]); // at least the midspan column
   for (int p = 0; p < s->np; ++p)
-    if (std::fabs(s->x0[3 * p] - m->opt.x_mid) <= 0.5 * m->lattice.spacing[0] * (1 + 1e-9) && s->x0[3 * p + 2] < m->lattice.spacing[2])
+    if (std::fabs(s->x0[3 * p] - m->opt.x_mid) <= w * (1 + 1e-9) && s->x0[3 * p + 2] < m->lattice.spacing[2])
       s->midspan_particles.push_back(p);
 }
 

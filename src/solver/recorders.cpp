@@ -55,11 +55,17 @@ PetscErrorCode SolverRecordHistory(Solver *s)
     mv -= imp.mass[i] * imp.v[3 * i + 2];
     mt += imp.mass[i];
   }
-  // Midspan bottom fibre (reduced over ranks: sums of displacement and count).
-  double mid[2] = {0, 0};
-  for (int p : s->midspan_particles) mid[0] += s->x0[3 * p + 2] - s->x[3 * p + 2], mid[1] += 1;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mid, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
-  s->midspan_disp = mid[1] > 0 ? mid[0] / mid[1] : 0.0;
+  // Midspan bottom face: the mean over the window's intact particles; failed
+  // ones (a crack's band, debris) only when the whole window has failed.
+  // Reduced over ranks: sums of displacement and count, intact and all.
+  double mid[4] = {0, 0, 0, 0};
+  for (int p : s->midspan_particles) {
+    const double u = s->x0[3 * p + 2] - s->x[3 * p + 2];
+    if (s->failed[p] == 0.0) mid[0] += u, mid[1] += 1;
+    mid[2] += u, mid[3] += 1;
+  }
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, mid, 4, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  s->midspan_disp = mid[1] > 0 ? mid[0] / mid[1] : mid[3] > 0 ? mid[2] / mid[3] : 0.0;
   double ke[3];
   SolverKineticEnergy(s, ke);
   double conc_ke = ke[0];

@@ -45,6 +45,7 @@ struct SolverSettings {
   PetscInt max_steps;      // stop after this many steps (0 = no limit): for tests and benchmarks
   PetscBool bond;          // -bond (on): bar-concrete bond
   int backend;             // -backend host|cuda (SolverBackend)
+  double midspan_window;   // m: half-width of the bottom-face window of the midspan displacement
 };
 
 // Where the step runs (-backend): the host loops, or the CUDA backend

@@ -24,6 +24,12 @@ PetscErrorCode SolverSettingsFromOptions(SolverSettings *s)
   s->energy_error_ref_floor = 1e-3;
   s->monitor_interval = 0;
   s->bond = PETSC_TRUE;
+  // The midspan displacement is the mean of the intact bottom-face particles
+  // within +-40 mm of midspan: on the 1 m span under a central load the
+  // flexural deflection there is within 1 % of the midspan value, and the
+  // window reaches past the failed particles of a midspan crack, which are
+  // debris rather than the beam's surface (docs/VALIDATION.md).
+  s->midspan_window = 0.04;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Time integration", "rcimpact");
   {
     // CUDA backend: -backend (its own -cuda_* options are read by CudaBackendSetup)
@@ -57,10 +63,13 @@ PetscErrorCode SolverSettingsFromOptions(SolverSettings *s)
   PetscCall(PetscOptionsString("-restart", "Checkpoint file to continue from", "", "", s->restart, sizeof(s->restart), nullptr));
   PetscCall(PetscOptionsInt("-max_steps", "Stop after this many steps (0: run to -final_time)", "", s->max_steps, &s->max_steps, nullptr));
   PetscCall(PetscOptionsBool("-bond", "Bond the bar cage to the concrete (bond-slip law)", "", s->bond, &s->bond, nullptr));
+  PetscCall(PetscOptionsReal("-midspan_window", "Half-width of the bottom-face window averaged for the midspan displacement (m)", "",
+                             s->midspan_window, &s->midspan_window, nullptr));
   PetscOptionsEnd();
   PetscCheck(s->cfl > 0 && s->cfl <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-cfl %g: expected 0 < cfl <= 1", s->cfl);
   PetscCheck(s->sph_cfl > 0 && s->sph_cfl <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-sph_cfl %g: expected 0 < sph_cfl <= 1",
              s->sph_cfl);
+  PetscCheck(s->midspan_window >= 0, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-midspan_window %g: expected >= 0 m", s->midspan_window);
   PetscCheck(s->dt_fixed >= 0, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-dt %g: expected >= 0 s", s->dt_fixed);
   PetscCheck(s->dt_check_interval >= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-dt_check_interval: expected >= 1");
   PetscCheck(s->skin_factor >= 0 && s->skin_factor <= 2, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-sph_skin %g: expected 0..2",

@@ -46,4 +46,5 @@ bad_option "-sph_crack_band" -sph_crack_band 0
 bad_option "-sph_h_factor" -sph_h_factor -1
 bad_option "-cfl" -cfl 0
 bad_option "-section_spacing" -section_spacing -0.05
+bad_option "-midspan_window" -midspan_window -0.01
 [ $fails -eq 0 ]
