@@ -22,6 +22,11 @@ import numpy as np  # noqa: E402
 FRAGMENT_COLUMNS = ("time_s", "fragment", "count", "mass_kg", "cx_m", "cy_m", "cz_m", "speed_mps", "rel_speed_mps")
 
 
+# The particle fields a picture can show (field_writer.cpp; the two CSCM
+# branches only for the CSCM concrete).
+FIELDS = ("damage", "damage_ductile", "damage_brittle")
+
+
 def build_parser():
     p = argparse.ArgumentParser(
         prog="damage.py",
@@ -35,6 +40,9 @@ def build_parser():
     p.add_argument("--out", metavar="FILE.png", default=None, help="output PNG of the final frame")
     p.add_argument("--coords", choices=("current", "initial"), default="current",
                    help="project the current positions (default; shows fragments where they went) or x0")
+    p.add_argument("--field", choices=FIELDS, default="damage",
+                   help="damage (the one the stress carries, default), or CSCM's two branches: damage_ductile "
+                        "(crushing) or damage_brittle (cracking)")
     p.add_argument("--bin-mm", type=float, default=None,
                    help="bin size in mm (default: the lattice spacing from model.json, else estimated from x0)")
     return p
@@ -59,7 +67,7 @@ def read_fragments(run_dir):
     return rcpost.read_csv_columns(path, required=FRAGMENT_COLUMNS, min_rows=0)
 
 
-def prepare(run_dir, times_ms, coords, bin_mm):
+def prepare(run_dir, times_ms, coords, bin_mm, field="damage"):
     """Everything needed for the pictures, read and checked before anything is written."""
     rcpost.check_run_dir(run_dir)
     frames = rcpost.list_frames(run_dir)
@@ -72,10 +80,11 @@ def prepare(run_dir, times_ms, coords, bin_mm):
     name_pos = "coords" if coords == "current" else "x0"
     data = {}
     for idx, path in set(chosen):
-        fr = rcpost.read_frame(path, ("x0", name_pos, "damage"), optional=("fragment",))
+        fr = rcpost.read_frame(path, ("x0", name_pos, field), optional=("fragment",))
         fr["path"] = path
         fr["index"] = idx
-        d = fr["damage"]
+        fr["field"] = field
+        d = fr["damage"] = fr[field]
         if d.min() < -1e-9 or d.max() > 1.0 + 1e-9:
             sys.stderr.write("damage: note: %s: damage outside [0, 1] (%.4g .. %.4g), clipped for the colours\n"
                              % (path, d.min(), d.max()))
@@ -127,10 +136,10 @@ def draw(frame, name_pos, h, case, fragments):
     from mpl_toolkits.axes_grid1 import make_axes_locatable
     cax = make_axes_locatable(ax).append_axes("right", size=0.15, pad=0.12)
     cb = fig.colorbar(im, cax=cax)
-    cb.set_label("damage (max through width)")
+    cb.set_label("%s (max through width)" % frame["field"])
     n = len(d)
-    title = "%s: concrete damage at t = %.3f ms (frame %05d, %s positions)" % (
-        case, frame["time_s"] * 1e3, frame["index"], "current" if name_pos == "coords" else "initial")
+    title = "%s: concrete %s at t = %.3f ms (frame %05d, %s positions)" % (
+        case, frame["field"].replace("_", " "), frame["time_s"] * 1e3, frame["index"], "current" if name_pos == "coords" else "initial")
     sub = "max %.3f; %d of %d particles with damage > 0.5; bin %.2f x %.2f mm" % (
         float(d.max()), int(np.sum(d > 0.5)), n, h[0] * 1e3, h[1] * 1e3)
     if fragments is not None and "fragment" in frame:
@@ -155,7 +164,7 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     if args.bin_mm is not None and not args.bin_mm > 0:
         raise rcpost.RcPostError("--bin-mm %g: must be positive" % args.bin_mm)
-    chosen, data, fragments, name_pos, h = prepare(args.dir, args.times, args.coords, args.bin_mm)
+    chosen, data, fragments, name_pos, h = prepare(args.dir, args.times, args.coords, args.bin_mm, args.field)
     case = rcpost.case_name(args.dir)
     final_png, time_pngs = output_names(args.dir, args.out, args.times)
     if fragments is not None and "fragment" not in data[chosen[0][0]]:

@@ -109,9 +109,9 @@ def write_run(run_dir, spec, case=None, meta_file="run.json", t_shift=0.0, extra
     return t, f
 
 
-def write_fields(run_dir, frames, h=0.01, lx=1.2, ly=0.1, lz=0.15, squeeze_side=False, fragment=False):
-    """Particle field files on a box lattice; frames = [(index, time_s, damage_function(x0) -> d)].
-    Returns the x0 array."""
+def write_fields(run_dir, frames, h=0.01, lx=1.2, ly=0.1, lz=0.15, squeeze_side=False, fragment=False, extra=None):
+    """Particle field files on a box lattice; frames = [(index, time_s, damage_function(x0) -> d)];
+    extra: {dataset name: function(x0) -> values} written into every frame. Returns the x0 array."""
     import h5py
     fdir = os.path.join(run_dir, "fields")
     os.makedirs(fdir, exist_ok=True)
@@ -131,6 +131,8 @@ def write_fields(run_dir, frames, h=0.01, lx=1.2, ly=0.1, lz=0.15, squeeze_side=
             g["stress"] = np.zeros((n, 6))
             g["pressure"] = np.zeros((n, 1))
             g["damage"] = d.reshape(n, 1)
+            for name, fun in (extra or {}).items():
+                g[name] = fun(x0).reshape(n, 1)
             side = np.where(x0[:, 0] < 0.6, -1, 1).astype(np.int32)
             g["side"] = side.reshape(n, 1) if squeeze_side else side
             if fragment:

@@ -151,5 +151,26 @@ class DamagePlot(unittest.TestCase):
         self.assertEqual(os.listdir(d), ["fields"])
 
 
+
+
+class CscmBranches(unittest.TestCase):
+    """--field picks CSCM's brittle or ductile damage: the picture shows that field's band, and a
+    run without the field stops with a message naming it and writes nothing."""
+
+    def test_brittle_band_and_missing_ductile(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            d = os.path.join(tmp, "I2-N")
+            syn.write_fields(d, [(0, 0.0, lambda x: np.zeros(len(x)))], h=H, extra={"damage_brittle": band})
+            rc, out, err = call([d, "--field", "damage_brittle", "--out", os.path.join(tmp, "b.png")])
+            self.assertEqual(rc, 0, err)
+            self.assertGreater(top_pixels(os.path.join(tmp, "b.png")), 20)
+            rc, out, err = call([d, "--out", os.path.join(tmp, "d.png")])  # default: the applied damage, zero here
+            self.assertEqual(rc, 0, err)
+            self.assertEqual(top_pixels(os.path.join(tmp, "d.png")), 0)
+            rc, out, err = call([d, "--field", "damage_ductile", "--out", os.path.join(tmp, "c.png")])
+            self.assertEqual(rc, 2)
+            self.assertIn("particles/damage_ductile missing", err)
+            self.assertFalse(os.path.exists(os.path.join(tmp, "c.png")))
+
 if __name__ == "__main__":
     unittest.main()
