@@ -54,8 +54,7 @@ enum CudaSum : int {
   SUM_KE,     // concrete kinetic energy
   SUM_WG_P,   // gravity work of the particles
   SUM_BF0,    // bond force on the bar (3)
-  SUM_BW = SUM_BF0 + 3, // bond work term with the new velocities
-  SUM_BP,                // bond power at the bond pass (old velocities)
+  SUM_BW = SUM_BF0 + 3,
   SUM_CF0,                                              // contact force on the body (3 per interface)
   SUM_CP0 = SUM_CF0 + 3 * CUDA_MAX_CONTACTS,            // contact power at ContactApply
   SUM_CW0 = SUM_CP0 + CUDA_MAX_CONTACTS,                // contact work term with the new velocities
@@ -158,7 +157,6 @@ struct DevBond {
   double *w = nullptr;
   BondHist *hist = nullptr;
   double *F = nullptr;
-  double *phi = nullptr; // [nb] intact share of each stencil at the last BondNodeKernel (bond_kern.hpp)
   // particle side: bonded particles, and for each its entries (indices into nbr, w) in node order
   int *pp = nullptr, *pstart = nullptr;
   int *pentry = nullptr;

@@ -334,7 +334,6 @@ int SetupBond(CudaDev *dev, const CudaSetup &su)
   if (BondUploadStencils(dev, b.nbr_start, b.nbr, b.w, su.np)) return 1;
   if (Upload(dev, &d.hist, b.hist, nb, "bond history")) return 1;
   if (Upload(dev, &d.F, b.F, 3 * (size_t)nb, "bond forces")) return 1;
-  if (CudaDevAllocT(dev, &d.phi, (size_t)nb, "bond intact shares")) return 1;
   const int nn = su.bodies[b.body].fb.nn;
   std::vector<int> bon(nn, -1);
   for (int a = 0; a < nb; ++a) {
@@ -355,7 +354,7 @@ int SetupMid(CudaDev *dev)
     off += 3 * dev->hbodies[dev->contacts[k].body].fb.nn;
   }
   dev->mid_uv0 = off;
-  if (dev->bond.on) off += BOND_MOTION_STRIDE * dev->bond.nb;
+  if (dev->bond.on) off += 6 * dev->bond.nb;
   dev->mid_n = off;
   return CudaDevAllocT(dev, &dev->mid, (size_t)off, "mid-step sums over ranks");
 }

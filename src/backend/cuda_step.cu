@@ -10,7 +10,7 @@
 //   volume, rates   SphVolumeKernel, SphRatesKernelT          (phase rates)
 //   stress          rho += dts drho, SphStressKernel; fext = 0 (phase stress)
 //   contact k       ContactParticleBestFace, ContactPairEvaluate; fext += F
-//   bond            BondNodeEvaluate; particles fext -= (w i / phi) F (node order)
+//   bond            BondNodeEvaluate; particles fext -= w F (node order)
 //   prepass, momentum  SphMomentumPrepKernel, SphMomentumKernelT with the
 //                   kick dtv (its powers read fext)
 //   fem             Hex8InternalForce -> element forces
@@ -235,7 +235,7 @@ struct BondArgs {
   const int *node, *nbr_start, *nbr;
   const double *t, *area, *k_perp, *c_perp, *w;
   BondHist *hist;
-  double *F, *phi;
+  double *F;
   const double *bx, *bX0, *bv; // bar nodes
   double share;                // the node part of the work: 1, or SolverMpi::body_share with several ranks
 };
@@ -247,30 +247,27 @@ __global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int
 {
   if (CudaSkip(S, skip, CUDA_PHASE_BOND)) return;
   const int a = blockIdx.x * BS_B + threadIdx.x;
-  double F[3] = {0.0, 0.0, 0.0}, pw = 0.0;
+  double F[3] = {0.0, 0.0, 0.0};
   if (a < b.nb) {
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
-    double u_a[3], m[BOND_MOTION_STRIDE];
+    double u_a[3], u_c[3], v_c[3];
     for (int d = 0; d < 3; ++d) u_a[d] = b.bx[3 * n + d] - b.bX0[3 * n + d];
     if (uv)
-      for (int d = 0; d < BOND_MOTION_STRIDE; ++d) m[d] = uv[BOND_MOTION_STRIDE * (size_t)a + d];
+      for (int d = 0; d < 3; ++d) u_c[d] = uv[6 * (size_t)a + d], v_c[d] = uv[6 * (size_t)a + 3 + d];
     else
-      BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, P.failed, P.damage, m);
+      BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
     BondNodeForce out;
-    const int st = BondNodeEvaluate(b.law, u_a, b.bv + 3 * n, m, b.t + 3 * (size_t)a, b.area[a], b.k_perp[a], b.c_perp[a], &b.hist[a], &out);
-    b.phi[a] = m[6];
+    const int st = BondNodeEvaluate(b.law, u_a, b.bv + 3 * n, u_c, v_c, b.t + 3 * (size_t)a, b.area[a], b.k_perp[a], b.c_perp[a], &b.hist[a], &out);
     for (int d = 0; d < 3; ++d) b.F[3 * (size_t)a + d] = F[d] = out.F[d];
-    pw = out.power;
     if (st) CudaFlag(S, CUDA_PHASE_BOND, st, a);
   }
-  const double v[4] = {F[0], F[1], F[2], pw};
-  const int off[4] = {off_bf, off_bf + g, off_bf + 2 * g, off_bf + 3 * g};
-  BlockSums<BS_B, 4>(v, red, off, blockIdx.x);
+  const double v[3] = {F[0], F[1], F[2]};
+  const int off[3] = {off_bf, off_bf + g, off_bf + 2 * g};
+  BlockSums<BS_B, 3>(v, red, off, blockIdx.x);
 }
 
 __global__ void BondParticleKernel(const CudaScalars *S, const int *skip, int nbp, const int *pp, const int *pstart, const int *pentry,
-                                   int nb, const int *nbr_start, const double *w, const double *F, const double *phi, const double *failed,
-                                   const double *damage, double *fext)
+                                   int nb, const int *nbr_start, const double *w, const double *F, double *fext)
 {
   if (CudaSkip(S, skip, CUDA_PHASE_BOND)) return;
   const int t = blockIdx.x * blockDim.x + threadIdx.x;
@@ -286,13 +283,11 @@ __global__ void BondParticleKernel(const CudaScalars *S, const int *skip, int nb
       if (nbr_start[mid] <= en) lo = mid;
       else hi = mid;
     }
-    if (!(phi[lo] > BOND_PHI_MIN)) continue; // a free node (F = 0)
-    const double inv = 1.0 / phi[lo];
-    const double c = w[en] * BondIntact(failed, damage, (int)p) * inv; // BondApplyNode's weight of this particle
+    const double wi = w[en];
     const double *Fa = F + 3 * (size_t)lo;
-    f0 -= c * Fa[0];
-    f1 -= c * Fa[1];
-    f2 -= c * Fa[2];
+    f0 -= wi * Fa[0];
+    f1 -= wi * Fa[1];
+    f2 -= wi * Fa[2];
   }
   fext[3 * p] = f0, fext[3 * p + 1] = f1, fext[3 * p + 2] = f2;
 }
@@ -477,12 +472,10 @@ __global__ void __launch_bounds__(BS_B) BondWorkKernel(const CudaScalars *S, con
   double w = 0.0;
   if (a < b.nb) {
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
-    double m[BOND_MOTION_STRIDE];
-    BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, P.failed, P.damage, m);
-    // F_a . (v_a - v_c), v_c = (sum w i v) / phi of the forces; several ranks: the sum is this
-    // rank's part, the node term is counted once (SolverBondWorkIncrement)
-    if (b.phi[a] > BOND_PHI_MIN)
-      for (int d = 0; d < 3; ++d) w += b.F[3 * (size_t)a + d] * (b.share * b.bv[3 * n + d] - m[3 + d] / b.phi[a]);
+    double u_c[3], v_c[3];
+    BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
+    // several ranks: v_c is this rank's part, the node term is counted once (SolverBondWorkIncrement)
+    for (int d = 0; d < 3; ++d) w += b.F[3 * (size_t)a + d] * (b.share * b.bv[3 * n + d] - v_c[d]);
   }
   const double s[1] = {w};
   const int off[1] = {off_bw};
@@ -506,14 +499,14 @@ __global__ void NodeContactSumKernel(int nn, const int *node_start, const int *n
 }
 
 // Several ranks: this rank's part of the concrete displacement and velocity
-// at each bar node (SolverBondApply's partial sums), into uv[BOND_MOTION_STRIDE nb].
+// at each bar node (SolverBondApply's partial sums), into uv[6 nb].
 __global__ void BondMotionKernel(int nb, const int *nbr_start, const int *nbr, const double *w, const double *x, const double *x0,
-                                 const double *v, const double *failed, const double *damage, double *uv)
+                                 const double *v, double *uv)
 {
   const int a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= nb) return;
   const int j0 = nbr_start[a], nn = nbr_start[a + 1] - j0;
-  BondConcreteMotion(nn, nbr + j0, w + j0, x, x0, v, failed, damage, uv + BOND_MOTION_STRIDE * (size_t)a);
+  BondConcreteMotion(nn, nbr + j0, w + j0, x, x0, v, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3);
 }
 
 struct FinArgs {
@@ -569,9 +562,7 @@ __global__ void __launch_bounds__(BS_FIN) FinalizeKernel(CudaScalars *S, const i
   for (int b = 0; b < fa.nbody; ++b) wg += fa.share * sums[SUM_WG0 + b];
   S->external += wg;
   for (int k = 0; k < fa.ncontact; ++k) S->contact -= 0.5 * dt * (sums[SUM_CP0 + k] + sums[SUM_CW0 + k]);
-  // the bond as the contact: the mean of the powers with the old and the new
-  // velocities (BP is replicated over ranks, BW already shared)
-  if (fa.bond) S->bond -= 0.5 * dt * (fa.share * sums[SUM_BP] + sums[SUM_BW]);
+  if (fa.bond) S->bond -= sums[SUM_BW] * dt;
   S->ke_concrete = sums[SUM_KE];
   S->t += dt;
   S->dt_prev = dt;
@@ -665,9 +656,8 @@ int CudaDevPlan(CudaDev *dev)
   for (int k = 0; k < nc; ++k) r[SUM_CW0 + k] = {off_cw + p.cw_block0[k], p.g_contact[k]};
   p.g_bond = dev->bond.on ? Blocks(dev->bond.nb, BS_B) : 0;
   p.g_bondp = dev->bond.on ? Blocks(dev->bond.nbp, 128) : 0;
-  p.off_bf = take(4 * p.g_bond); // the node force (3) and its power, from BondNodeKernel
+  p.off_bf = take(3 * p.g_bond);
   for (int d = 0; d < 3; ++d) r[SUM_BF0 + d] = {p.off_bf + d * p.g_bond, p.g_bond};
-  r[SUM_BP] = {p.off_bf + 3 * p.g_bond, p.g_bond};
   p.off_bw = take(p.g_bond);
   r[SUM_BW] = {p.off_bw, p.g_bond};
   p.off_ipw = take(dev->n_elem_blocks);
@@ -761,8 +751,7 @@ int EnqueueMidSums(CudaDev *dev)
   }
   if (dev->bond.on && dev->bond.nb) {
     const DevBond &b = dev->bond;
-    BondMotionKernel<<<Blocks(b.nb, BS_B), BS_B, 0, st>>>(b.nb, b.nbr_start, b.nbr, b.w, dev->x, dev->x0, dev->v, dev->failed,
-                                                          dev->damage, dev->mid + dev->mid_uv0);
+    BondMotionKernel<<<Blocks(b.nb, BS_B), BS_B, 0, st>>>(b.nb, b.nbr_start, b.nbr, b.w, dev->x, dev->x0, dev->v, dev->mid + dev->mid_uv0);
     RC_CUDA_LAUNCHED("BondMotionKernel");
   }
   return 0;
@@ -858,7 +847,7 @@ int EnqueueStep(CudaDev *dev, int part)
     const DevBond &b = dev->bond;
     const DevBody &db = dev->hbodies[b.body];
     ba.law = b.law, ba.nb = b.nb, ba.node = b.node, ba.nbr_start = b.nbr_start, ba.nbr = b.nbr;
-    ba.t = b.t, ba.area = b.area, ba.k_perp = b.k_perp, ba.c_perp = b.c_perp, ba.w = b.w, ba.hist = b.hist, ba.F = b.F, ba.phi = b.phi;
+    ba.t = b.t, ba.area = b.area, ba.k_perp = b.k_perp, ba.c_perp = b.c_perp, ba.w = b.w, ba.hist = b.hist, ba.F = b.F;
     ba.bx = db.fb.x, ba.bX0 = db.fb.X0, ba.bv = db.fb.v;
     ba.share = dev->body_share;
     if (p.g_bond) {
@@ -867,8 +856,7 @@ int EnqueueStep(CudaDev *dev, int part)
       RC_CUDA_LAUNCHED("BondNodeKernel");
     }
     if (p.g_bondp) {
-      BondParticleKernel<<<p.g_bondp, 128, 0, st>>>(S, skip, b.nbp, b.pp, b.pstart, b.pentry, b.nb, b.nbr_start, b.w, b.F, b.phi, dev->failed,
-                                                    dev->damage, dev->fext);
+      BondParticleKernel<<<p.g_bondp, 128, 0, st>>>(S, skip, b.nbp, b.pp, b.pstart, b.pentry, b.nb, b.nbr_start, b.w, b.F, dev->fext);
       RC_CUDA_LAUNCHED("BondParticleKernel");
     }
   }

@@ -218,7 +218,6 @@ PetscErrorCode BondInitNodes(BondInterface *bi, const FemBody &bar, int nb, cons
   bi->t.resize(3 * (size_t)nb);
   bi->hist.assign(nb, BondHist{0.0, 0.0, 0.0, 0.0, 0.0});
   bi->F.assign(3 * (size_t)nb, 0.0);
-  bi->phi.assign(nb, 1.0);
   bi->k_perp.resize(nb);
   bi->c_perp.resize(nb);
   for (int a = 0; a < nb; ++a) {
@@ -345,7 +344,7 @@ PetscErrorCode BondRenumberParticles(BondInterface *bi, int n_old, const int new
   PetscFunctionReturn(0);
 }
 
-void BondApplyNode(BondInterface *bi, int a, const double m[BOND_MOTION_STRIDE], SphParticles &P, FemBody &bar, BondResult *res)
+void BondApplyNode(BondInterface *bi, int a, const double u_c[3], const double v_c[3], SphParticles &P, FemBody &bar, BondResult *res)
 {
   const int n = bi->node[a], j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
   const int *nbr = &bi->nbr[j0];
@@ -353,22 +352,15 @@ void BondApplyNode(BondInterface *bi, int a, const double m[BOND_MOTION_STRIDE],
   double u_a[3];
   for (int d = 0; d < 3; ++d) u_a[d] = bar.x[3 * n + d] - bar.X0[3 * n + d];
   BondNodeForce out;
-  res->status |= BondNodeEvaluate(bi->law, u_a, bar.v + 3 * n, m, &bi->t[3 * (size_t)a], bi->area[a], bi->k_perp[a], bi->c_perp[a],
+  res->status |= BondNodeEvaluate(bi->law, u_a, bar.v + 3 * n, u_c, v_c, &bi->t[3 * (size_t)a], bi->area[a], bi->k_perp[a], bi->c_perp[a],
                                   &bi->hist[a], &out);
-  const double phi = m[6];
-  bi->phi[a] = phi;
   for (int d = 0; d < 3; ++d) {
     bar.f[3 * n + d] += out.F[d];
     res->force_on_bar[d] += out.F[d];
     bi->F[3 * (size_t)a + d] = out.F[d];
   }
-  if (phi > BOND_PHI_MIN) {
-    const double inv = 1.0 / phi;
-    for (int i = 0; i < nn; ++i) {
-      const double c = w[i] * BondIntact(P.failed, P.damage, nbr[i]) * inv;
-      for (int d = 0; d < 3; ++d) P.fext[3 * (size_t)nbr[i] + d] -= c * out.F[d];
-    }
-  }
+  for (int i = 0; i < nn; ++i)
+    for (int d = 0; d < 3; ++d) P.fext[3 * (size_t)nbr[i] + d] -= w[i] * out.F[d];
   res->power += out.power;
   res->e_tie += out.e_tie;
   res->work_axial += bi->area[a] * bi->hist[a].work;
@@ -386,29 +378,25 @@ void ParticleDisplacements(const SphParticles &P, std::vector<double> &u)
   for (size_t k = 0; k < 3 * (size_t)P.n_total; ++k) u[k] = P.x[k] - P.x0[k];
 }
 
-void ConcreteMotion(int nnb, const int *nbr, const double *w, const double *pu, const double *pv, const double *failed,
-                    const double *damage, double m[BOND_MOTION_STRIDE])
+void ConcreteMotion(int nnb, const int *nbr, const double *w, const double *pu, const double *pv, double u_c[3], double v_c[3])
 {
-  for (int d = 0; d < BOND_MOTION_STRIDE; ++d) m[d] = 0.0;
+  for (int d = 0; d < 3; ++d) u_c[d] = v_c[d] = 0.0;
   for (int i = 0; i < nnb; ++i) {
     const int j = nbr[i];
-    const double wi = w[i] * BondIntact(failed, damage, j);
     for (int d = 0; d < 3; ++d) {
-      m[d] += wi * pu[3 * j + d];
-      m[3 + d] += wi * pv[3 * j + d];
+      u_c[d] += w[i] * pu[3 * j + d];
+      v_c[d] += w[i] * pv[3 * j + d];
     }
-    m[6] += wi;
   }
 }
 
-// The intact-weighted velocity sum of BondConcreteMotion alone (the work increment needs no u_c).
-void ConcreteVelocity(int nnb, const int *nbr, const double *w, const double *pv, const double *failed, const double *damage, double sv[3])
+// v_c of BondConcreteMotion alone (the work increment needs no u_c).
+void ConcreteVelocity(int nnb, const int *nbr, const double *w, const double *pv, double v_c[3])
 {
-  for (int d = 0; d < 3; ++d) sv[d] = 0.0;
+  for (int d = 0; d < 3; ++d) v_c[d] = 0.0;
   for (int i = 0; i < nnb; ++i) {
     const int j = nbr[i];
-    const double wi = w[i] * BondIntact(failed, damage, j);
-    for (int d = 0; d < 3; ++d) sv[d] += wi * pv[3 * j + d];
+    for (int d = 0; d < 3; ++d) v_c[d] += w[i] * pv[3 * j + d];
   }
 }
 } // namespace
@@ -420,9 +408,9 @@ PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondR
   ParticleDisplacements(P, bi->u_work);
   for (int a = 0; a < bi->nb; ++a) {
     const int j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
-    double m[BOND_MOTION_STRIDE];
-    ConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], bi->u_work.data(), P.v, P.failed, P.damage, m);
-    BondApplyNode(bi, a, m, P, bar, res);
+    double u_c[3], v_c[3];
+    ConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], bi->u_work.data(), P.v, u_c, v_c);
+    BondApplyNode(bi, a, u_c, v_c, P, bar, res);
   }
   PetscFunctionReturn(0);
 }
@@ -431,14 +419,24 @@ void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv)
 {
   for (int a = 0; a < bi.nb; ++a) {
     const int j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], P.x, P.x0, P.v, P.failed, P.damage, uv + BOND_MOTION_STRIDE * (size_t)a);
+    const int *nbr = &bi.nbr[j0];
+    const double *w = &bi.w[j0];
+    double u_c[3] = {0, 0, 0}, v_c[3] = {0, 0, 0};
+    for (int i = 0; i < nn; ++i) {
+      const int j = nbr[i];
+      for (int d = 0; d < 3; ++d) {
+        u_c[d] += w[i] * (P.x[3 * j + d] - P.x0[3 * j + d]);
+        v_c[d] += w[i] * P.v[3 * j + d];
+      }
+    }
+    for (int d = 0; d < 3; ++d) uv[6 * (size_t)a + d] = u_c[d], uv[6 * (size_t)a + 3 + d] = v_c[d];
   }
 }
 
 void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res)
 {
   std::memset(res, 0, sizeof(*res));
-  for (int a = 0; a < bi->nb; ++a) BondApplyNode(bi, a, uv + BOND_MOTION_STRIDE * (size_t)a, P, bar, res);
+  for (int a = 0; a < bi->nb; ++a) BondApplyNode(bi, a, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3, P, bar, res);
 }
 
 PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P, const FemBody &bar, double dt, double *dW)
@@ -447,11 +445,9 @@ PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P,
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {
     const int n = bi.node[a], j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    // F_a . (v_a - v_c) with v_c = sum w i v / phi (phi of the forces' evaluation)
-    if (!(bi.phi[a] > BOND_PHI_MIN)) continue;
-    double sv[3];
-    ConcreteVelocity(nn, &bi.nbr[j0], &bi.w[j0], P.v, P.failed, P.damage, sv);
-    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (bar.v[3 * n + d] - sv[d] / bi.phi[a]);
+    double v_c[3];
+    ConcreteVelocity(nn, &bi.nbr[j0], &bi.w[j0], P.v, v_c);
+    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (bar.v[3 * n + d] - v_c[d]);
   }
   *dW = wsum * dt;
   PetscFunctionReturn(0);

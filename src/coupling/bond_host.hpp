@@ -86,21 +86,19 @@ struct BondInterface {
   std::vector<double> w;      // Shepard weights (sum 1 per node)
   std::vector<BondHist> hist; // [nb]
   std::vector<double> F;      // [3 nb] force on each node at the last BondApply, N
-  std::vector<double> phi;    // [nb] intact share of each node's stencil at the last BondApply (bond_kern.hpp)
   std::vector<double> u_work; // [3 n_total] scratch of BondApply: particle displacements x - x0
   // The solver's step (bond_dist.cpp): the concrete motion at every node
   // (u_c, v_c; this rank's partial sums) that the work increment of a step
   // forms from the new x and v, which the bond forces of the next step need
   // again; valid while motion_step is the coming step (-1: none).
-  std::vector<double> motion;   // [BOND_MOTION_STRIDE nb]
+  std::vector<double> motion;   // [6 nb]
   long long motion_step = -1;
-  double power_apply = 0.0;      // sum F_a . (v_a - v_c) at the last SolverBondApply (old velocities), W
   bool motion_summed = false;   // MPI: motion is already summed over ranks (sent with the body forces)
 };
 
-// BondConcreteMotion's sums (intact-weighted motion and phi) of every node into uv[BOND_MOTION_STRIDE nb].
+// u_c, v_c (BondConcreteMotion's sums, in its order) of every node into uv[6 nb].
 void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv);
-// BondApply with the concrete motion uv[BOND_MOTION_STRIDE nb] (BondMotionAll, summed over ranks) given.
+// BondApply with the concrete motion uv[6 nb] (BondMotionAll, summed over ranks) given.
 void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res);
 
 // node[nb]: bar nodes to bond; tangent[3 nb]: bar axis at each (normalised
@@ -119,11 +117,11 @@ void BondBuildStencils(BondInterface *bi, const FemBody &bar, const double *x0, 
 PetscErrorCode BondSetTangents(BondInterface *bi, const double tangent[]);
 // Particles were permuted: new_of_old[old index] = new index.
 PetscErrorCode BondRenumberParticles(BondInterface *bi, int n_old, const int new_of_old[]);
-// One bar node a, given its concrete motion m (BondConcreteMotion's sums over
-// its stencil, possibly summed over ranks): adds its bond force to bar.f and
-// the opposite, weighted over the intact particles, to P.fext of its stencil;
-// updates its history and accumulates res.
-void BondApplyNode(BondInterface *bi, int a, const double m[BOND_MOTION_STRIDE], SphParticles &P, FemBody &bar, BondResult *res);
+// One bar node a, given the concrete displacement u_c and velocity v_c at it
+// (interpolated over its stencil, possibly summed over ranks): adds its bond
+// force to bar.f and the opposite, weighted, to P.fext of its stencil; updates
+// its history and accumulates res.
+void BondApplyNode(BondInterface *bi, int a, const double u_c[3], const double v_c[3], SphParticles &P, FemBody &bar, BondResult *res);
 // Adds the bond forces to bar.f and P.fext; updates the bond history.
 PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res);
 // Work of the last BondApply's forces over the step just taken, with the

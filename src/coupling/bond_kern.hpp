@@ -1,20 +1,11 @@
 // Per-node kernels of the bar-concrete bond: each bar node a is tied to the
 // concrete particles j within the kernel support of its reference position
-// by fixed Shepard weights w_aj (sum_j w_aj = 1, set up once). The bond acts
-// through the intact concrete only (i_j = 1 - d_j, 0 once failed): damaged
-// concrete carries bond and the bar's lateral support in proportion, and a
-// failed particle (a crack's band, crushed or loose debris) not at all, so it
-// drops out of the node's concrete point:
-//   phi = sum_j w_aj i_j                                         (intact share)
-//   u_c = sum_j w_aj i_j (x_j - x0_j) / phi,  v_c = sum_j w_aj i_j v_j / phi
+// by fixed Shepard weights w_aj (sum_j w_aj = 1, set up once).
+//   u_c = sum_j w_aj (x_j - x0_j),   v_c = sum_j w_aj v_j     (concrete at the node)
 //   d = u_a - u_c,  slip s = d . t_a,  d_perp = d - s t_a
-//   F_a = phi (-tau(s) A_a t_a - k_perp d_perp - c_perp (v_a - v_c)_perp)  (on the bar node)
-//   F_j = -(w_aj i_j / phi) F_a                                  (on the particles)
-// so the pair stays exactly momentum conserving, the spring seen by the
-// intact particles keeps its frequency (phi k over a concrete mass ~ phi m_c),
-// and a node whose whole stencil has failed is free (F_a = 0). Without this a
-// failed particle that leaves the bar keeps pulling it through the tie, as
-// stiff as the time step allows, until bar elements invert (docs/VALIDATION.md).
+//   F_a = -tau(s) A_a t_a - k_perp d_perp - c_perp (v_a - v_c)_perp   (on the bar node)
+//   F_j = -w_aj F_a                                              (on the particles)
+// sum_j w_aj = 1 makes the pair exactly momentum conserving.
 // Plain data, RC_HDI: shared by the host loop (bond_host.cpp) and CUDA.
 #pragma once
 
@@ -46,15 +37,9 @@ struct BondParams {
   double h;           // m, smoothing length (support 2h)
 };
 
-// The concrete motion at a node, summed over its stencil (and over ranks):
-// sum w i (x - x0) [3], sum w i v [3], phi = sum w i.
-enum { BOND_MOTION_STRIDE = 7 };
-// Below this intact share a node is free (all its concrete has failed).
-#define BOND_PHI_MIN 1e-9
-
 // Output of one bar node.
 struct BondNodeForce {
-  double F[3];    // force on the bar node, N (particles get -(w_aj i_j / phi) F)
+  double F[3];    // force on the bar node, N (particles get -w_aj F)
   double slip;    // m
   double tau;     // Pa
   double power;   // F . (v_a - v_c): rate of work of the node-concrete pair, W
@@ -62,25 +47,17 @@ struct BondNodeForce {
   double dwork;   // axial bond work of this update, J
 };
 
-// Intact share of particle j: 1 - d_j, 0 once failed. Continuous in d, so
-// that a particle fades out of the stencil as it softens: a sudden jump of
-// the concrete point would set the stiff tie ringing.
-RC_HDI double BondIntact(const double *failed, const double *damage, int j) { return failed[j] != 0.0 ? 0.0 : 1.0 - damage[j]; }
-
-// Intact-weighted sums of the concrete motion at a bar node (the particles'
-// failed flags and damage), into m[BOND_MOTION_STRIDE].
+// Concrete displacement and velocity interpolated at a bar node.
 RC_HDI void BondConcreteMotion(int nnb, const int *nbr, const double *w, const double *px, const double *px0, const double *pv,
-                               const double *failed, const double *damage, double m[BOND_MOTION_STRIDE])
+                               double u_c[3], double v_c[3])
 {
-  for (int d = 0; d < BOND_MOTION_STRIDE; ++d) m[d] = 0.0;
+  for (int d = 0; d < 3; ++d) u_c[d] = v_c[d] = 0.0;
   for (int i = 0; i < nnb; ++i) {
     const int j = nbr[i];
-    const double wi = w[i] * BondIntact(failed, damage, j);
     for (int d = 0; d < 3; ++d) {
-      m[d] += wi * (px[3 * j + d] - px0[3 * j + d]);
-      m[3 + d] += wi * pv[3 * j + d];
+      u_c[d] += w[i] * (px[3 * j + d] - px0[3 * j + d]);
+      v_c[d] += w[i] * pv[3 * j + d];
     }
-    m[6] += wi;
   }
 }
 
@@ -100,20 +77,13 @@ RC_HDI double BondTieStiffness(const BondParams &par, double m_a, double m_c, do
   return 0.5 * par.tie_scale * m_star / (par.dt_ref * par.dt_ref);
 }
 
-// Force on one bar node from its concrete motion m (BondConcreteMotion's
-// sums); updates its bond history (left alone for a free node).
-RC_HDI int BondNodeEvaluate(const BondLaw &law, const double u_a[3], const double v_a[3], const double m[BOND_MOTION_STRIDE],
+// Force on one bar node; updates its bond history.
+RC_HDI int BondNodeEvaluate(const BondLaw &law, const double u_a[3], const double v_a[3], const double u_c[3], const double v_c[3],
                             const double t[3], double area, double k_perp, double c_perp, BondHist *h, BondNodeForce *out)
 {
-  const double phi = m[6];
-  if (!(phi > BOND_PHI_MIN)) {
-    for (int k = 0; k < 3; ++k) out->F[k] = 0.0;
-    out->slip = h->s, out->tau = 0.0, out->power = 0.0, out->e_tie = 0.0, out->dwork = 0.0;
-    return IsFinite(phi) ? RC_STATUS_OK : RC_STATUS_NAN;
-  }
-  const double inv = 1.0 / phi;
   double d[3], vr[3];
-  for (int k = 0; k < 3; ++k) d[k] = u_a[k] - m[k] * inv, vr[k] = v_a[k] - m[3 + k] * inv;
+  Vec3Sub(u_a, u_c, d);
+  Vec3Sub(v_a, v_c, vr);
   const double s = Vec3Dot(d, t);
   const double vs = Vec3Dot(vr, t);
   const double work0 = h->work;
@@ -123,13 +93,13 @@ RC_HDI int BondNodeEvaluate(const BondLaw &law, const double u_a[3], const doubl
     const double dp = d[k] - s * t[k];
     const double vp = vr[k] - vs * t[k];
     dp2 += dp * dp;
-    out->F[k] = phi * (-tau * area * t[k] - k_perp * dp - c_perp * vp);
+    out->F[k] = -tau * area * t[k] - k_perp * dp - c_perp * vp;
   }
   out->slip = s;
   out->tau = tau;
   out->power = Vec3Dot(out->F, vr);
-  out->e_tie = 0.5 * phi * k_perp * dp2;
-  out->dwork = phi * area * (h->work - work0);
+  out->e_tie = 0.5 * k_perp * dp2;
+  out->dwork = area * (h->work - work0);
   int status = RC_STATUS_OK;
   if (!IsFinite(out->F[0]) || !IsFinite(out->F[1]) || !IsFinite(out->F[2])) status |= RC_STATUS_NAN;
   return status;

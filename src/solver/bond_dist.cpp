@@ -85,10 +85,11 @@ PetscErrorCode SolverBondRestencil(Solver *s)
   PetscFunctionReturn(0);
 }
 
-// The concrete motion at the nodes: with several ranks formed and summed in
-// SolverReduceBodyForces (with the body forces), with one rank here. It uses
-// the failed flags of this step's stress update, as the particle shares of
-// the forces do (BondApplyNode).
+// The concrete motion at the nodes is formed once per step: by the work
+// increment at the end of a step (x, v are then those of the next step's
+// forces) and kept for the next SolverBondApply (bond.motion), or here when
+// that did not run (first step, restart, particles changed). The same sums
+// either way, to the bit.
 PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
 {
   BondInterface *bi = &s->bond;
@@ -98,8 +99,8 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   const int nb = bi->nb;
   std::vector<double> &uv = bi->motion;
   bool summed = bi->motion_summed; // MPI: summed with the body forces (SolverReduceBodyForces)
-  if (bi->motion_step != s->step || uv.size() != BOND_MOTION_STRIDE * (size_t)nb) {
-    uv.resize(BOND_MOTION_STRIDE * (size_t)nb);
+  if (bi->motion_step != s->step || uv.size() != 6 * (size_t)nb) {
+    uv.resize(6 * (size_t)nb);
     BondMotionAll(*bi, P, uv.data()); // MPI: partial sums over this rank's stencil entries
     summed = false;
   }
@@ -112,7 +113,6 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   // MPI: the node forces are the same on every rank (bar.f is already summed
   // over ranks: SolverReduceBodyForces ran before); particles get theirs here.
   BondApplyMotion(bi, uv.data(), P, bar, res);
-  bi->power_apply = res->power; // the whole sum on every rank (replicated nodes, summed motion)
   PetscFunctionReturn(0);
 }
 
@@ -123,23 +123,16 @@ PetscErrorCode SolverBondWorkIncrement(Solver *s, double dt, double *dW)
   PetscFunctionBeginUser;
   // dt sum_a F_a . (v_a - sum_j w_aj v_j); MPI: the node part once (rank 0),
   // the particle part over each rank's own stencil entries.
-  bi.motion.resize(BOND_MOTION_STRIDE * (size_t)bi.nb);
+  bi.motion.resize(6 * (size_t)bi.nb);
   BondMotionAll(bi, s->P, bi.motion.data());
-  // not kept for the next step: its stress update may fail particles of the
-  // stencils (SolverReduceBodyForces forms the next step's motion afresh)
-  bi.motion_step = -1, bi.motion_summed = false;
+  bi.motion_step = s->step + 1, bi.motion_summed = false; // for the next step's SolverBondApply
   const double share = s->mpi.size > 1 ? s->mpi.body_share : 1.0;
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {
-    // F_a . (v_a - v_c), v_c = (sum w i v) / phi: phi of the forces (summed over ranks), this rank's sum
-    if (!(bi.phi[a] > BOND_PHI_MIN)) continue;
     const int n = bi.node[a];
-    const double *sv = &bi.motion[BOND_MOTION_STRIDE * (size_t)a + 3];
-    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (share * bar.v[3 * n + d] - sv[d] / bi.phi[a]);
+    const double *v_c = &bi.motion[6 * (size_t)a + 3];
+    for (int d = 0; d < 3; ++d) wsum += bi.F[3 * (size_t)a + d] * (share * bar.v[3 * n + d] - v_c[d]);
   }
-  // As the contact: the mean of the powers with the old (at the bond pass)
-  // and the new velocities, the exact work of a force held over the kick;
-  // the one-sided F . v^{n+1/2} drifts when the stiff tie rings.
-  *dW = 0.5 * dt * (share * bi.power_apply + wsum);
+  *dW = wsum * dt;
   PetscFunctionReturn(0);
 }

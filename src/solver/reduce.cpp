@@ -33,18 +33,12 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
     buf.insert(buf.end(), b.f.begin(), b.f.end());
     buf.insert(buf.end(), b.interface_force, b.interface_force + 3);
   }
-  // The bond's concrete motion at the bar nodes (this rank's sums; x, v of
-  // this step and the failed flags of its stress update, so formed here, not
-  // carried from the last work increment) goes in the same message: one
-  // allreduce a step instead of two (bond_dist.cpp).
+  // The bond's concrete motion at the bar nodes, when the last work
+  // increment left it for this step (bond_dist.cpp), goes in the same message:
+  // one allreduce a step instead of two.
   BondInterface &bi = s->bond;
-  const bool motion = s->has_bond && bi.nb > 0;
-  if (motion) {
-    bi.motion.resize(BOND_MOTION_STRIDE * (size_t)bi.nb);
-    BondMotionAll(bi, s->P, bi.motion.data());
-    bi.motion_step = s->step;
-    buf.insert(buf.end(), bi.motion.begin(), bi.motion.end());
-  }
+  const bool motion = s->has_bond && bi.motion_step == s->step && bi.motion.size() == 6 * (size_t)bi.nb;
+  if (motion) buf.insert(buf.end(), bi.motion.begin(), bi.motion.end());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, m.comm));
   size_t k = 0;
   for (BodyState &b : s->bodies) {

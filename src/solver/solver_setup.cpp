@@ -97,9 +97,9 @@ static PetscErrorCode SphSettingsFromOptions(const CaseOptions *c, SphSettings *
   s->fail_damage = 0.99;
   // Crack band of the softening: one spacing. The kernel support radius 2h
   // (-sph_crack_band 2.6 at h = 1.3 dx) is where SPH localises a crack and
-  // brings u_max closer to the tests at 15 and 10 mm, but it has not yet run
-  // at the reference 5 mm with the bond of the intact concrete (bond_kern.hpp),
-  // which it needs there (docs/VALIDATION.md, points 8 and 9).
+  // brings u_max closer to the tests at 15 and 10 mm, but at the reference
+  // 5 mm it breaks up the bottom of the midspan and inverts bar elements
+  // (docs/VALIDATION.md, points 8 and 9).
   s->crack_band = 1.0;
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "SPH", "rcimpact");
   PetscCall(PetscOptionsEList("-sph_kernel", "SPH kernel", "", SphKernelNames, 2, SphKernelNames[kernel], &kernel, nullptr));

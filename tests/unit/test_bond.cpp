@@ -16,13 +16,12 @@ const double M_P = RHO_C * SPACING * SPACING * SPACING;
 const double DT = 1e-7, KU = 200.0 * MPA / MM;
 
 struct Block {
-  std::vector<double> x, v, x0, mass, rho, fext, failed, damage;
+  std::vector<double> x, v, x0, mass, rho, fext;
   SphParticles View()
   {
     SphParticles P{};
     P.n_owned = P.n_total = (int)mass.size();
     P.x = x.data(), P.v = v.data(), P.x0 = x0.data(), P.mass = mass.data(), P.rho = rho.data(), P.fext = fext.data();
-    P.failed = failed.data(), P.damage = damage.data();
     return P;
   }
 };
@@ -38,8 +37,6 @@ Block MakeBlock()
         for (int d = 0; d < 3; ++d) b.x.push_back(p[d]), b.x0.push_back(p[d]), b.v.push_back(0.0), b.fext.push_back(0.0);
         b.mass.push_back(M_P);
         b.rho.push_back(RHO_C);
-        b.failed.push_back(0.0);
-        b.damage.push_back(0.0);
       }
   return b;
 }
@@ -127,12 +124,11 @@ TEST_CASE("Bond weights are Shepard-normalised over the 2h support", "[bond]")
     }
     REQUIRE(s == Approx(1.0).epsilon(1e-14));
     // A rigid translation of the concrete is interpolated exactly (partition of unity).
-    double m[BOND_MOTION_STRIDE];
+    double u_c[3], v_c[3];
     std::vector<double> xs(blk.x0);
     for (size_t j = 0; j < blk.mass.size(); ++j) xs[3 * j] += 1e-4;
-    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], xs.data(), blk.x0.data(), blk.v.data(), blk.failed.data(), blk.damage.data(), m);
-    REQUIRE(m[6] == Approx(1.0).epsilon(1e-14));
-    REQUIRE(m[0] / m[6] == Approx(1e-4).epsilon(1e-13));
+    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], xs.data(), blk.x0.data(), blk.v.data(), u_c, v_c);
+    REQUIRE(u_c[0] == Approx(1e-4).epsilon(1e-13));
   }
 }
 
@@ -302,72 +298,4 @@ TEST_CASE("A bar node without concrete around it is refused", "[bond]")
   REQUIRE(PetscPushErrorHandler(PetscIgnoreErrorHandler, NULL) == 0);
   REQUIRE(BondSetup(Law(), par, bar.View(), 1, &node, t, &area, blk.View(), (int)blk.mass.size(), &bi) != 0);
   REQUIRE(PetscPopErrorHandler() == 0);
-}
-
-TEST_CASE("Failed particles drop out of the bond: no force from debris, a free node when all have failed", "[bond]")
-{
-  Block blk = MakeBlock();
-  Bar bar = MakeBar(3);
-  BondInterface bi;
-  const double t[3] = {1, 0, 0};
-  Setup(bar, blk, &bi, t);
-  // The bar and the intact concrete translate together by 0.1 mm; the failed
-  // particles (every particle above the bar, z > 0) have left it by 5 mm.
-  for (size_t j = 0; j < blk.mass.size(); ++j) {
-    blk.x[3 * j] += 1e-4;
-    if (blk.x0[3 * j + 2] > 0.0) blk.failed[j] = 1.0, blk.damage[j] = 0.995, blk.x[3 * j + 2] += 5e-3;
-  }
-  for (int a = 0; a < bar.nn; ++a) bar.x[3 * a] += 1e-4;
-  SphParticles P = blk.View();
-  FemBody B = bar.View();
-  BondResult res;
-  REQUIRE(BondApply(&bi, P, B, &res) == 0);
-  // the intact share of node 1: the weights of its stencil's particles with z0 <= 0
-  const int j0 = bi.nbr_start[1], nn = bi.nbr_start[2] - j0;
-  double phi = 0.0;
-  for (int i = 0; i < nn; ++i) phi += blk.x0[3 * bi.nbr[j0 + i] + 2] > 0.0 ? 0.0 : bi.w[j0 + i];
-  REQUIRE(phi > 0.3);
-  REQUIRE(phi < 0.95); // a partial share: the bar runs just below the z = 0 plane
-  REQUIRE(bi.phi[1] == Approx(phi).epsilon(1e-14));
-  // No relative motion against the intact concrete: no force at all (the
-  // debris would otherwise pull with the tie: k_perp x 5 mm x its weight).
-  const double k_debris = bi.k_perp[1] * 5e-3 * (1.0 - phi);
-  for (int a = 0; a < bar.nn; ++a)
-    for (int d = 0; d < 3; ++d) REQUIRE(std::fabs(bar.f[3 * a + d]) < 1e-9 * k_debris);
-  for (size_t j = 0; j < blk.mass.size(); ++j)
-    for (int d = 0; d < 3; ++d) REQUIRE(std::fabs(blk.fext[3 * j + d]) < 1e-9 * k_debris);
-
-  // Node 1 moved across the bar: the tie acts with phi k_perp, on the intact
-  // particles only, equal and opposite.
-  std::fill(blk.fext.begin(), blk.fext.end(), 0.0);
-  std::fill(bar.f.begin(), bar.f.end(), 0.0);
-  const double dy = 3e-6;
-  bar.x[3 * 1 + 1] += dy;
-  REQUIRE(BondApply(&bi, P, B, &res) == 0);
-  REQUIRE(bar.f[3 * 1 + 1] == Approx(-phi * bi.k_perp[1] * dy).epsilon(1e-10));
-  double sum = bar.f[3 * 1 + 1] + bar.f[1] + bar.f[7], on_failed = 0.0;
-  for (size_t j = 0; j < blk.mass.size(); ++j) {
-    sum += blk.fext[3 * j + 1];
-    if (blk.failed[j] != 0.0) on_failed += std::fabs(blk.fext[3 * j]) + std::fabs(blk.fext[3 * j + 1]) + std::fabs(blk.fext[3 * j + 2]);
-  }
-  REQUIRE(std::fabs(sum) < 1e-13 * phi * bi.k_perp[1] * dy);
-  REQUIRE(on_failed == 0.0);
-
-  // Every particle failed: the nodes are free and their history stays.
-  for (double &f : blk.failed) f = 1.0;
-  const BondHist before = bi.hist[1];
-  std::fill(blk.fext.begin(), blk.fext.end(), 0.0);
-  std::fill(bar.f.begin(), bar.f.end(), 0.0);
-  bar.x[3 * 1] += 1e-3; // a slip that would load the bond
-  REQUIRE(BondApply(&bi, P, B, &res) == 0);
-  for (int a = 0; a < bar.nn; ++a) {
-    REQUIRE(bi.phi[a] == 0.0);
-    for (int d = 0; d < 3; ++d) REQUIRE(bar.f[3 * a + d] == 0.0);
-  }
-  for (double f : blk.fext) REQUIRE(f == 0.0);
-  REQUIRE(bi.hist[1].s == before.s);
-  REQUIRE(bi.hist[1].s_max_pos == before.s_max_pos);
-  double dW = 1.0;
-  REQUIRE(BondWorkIncrement(bi, P, B, DT, &dW) == 0);
-  REQUIRE(dW == 0.0);
 }
