@@ -332,16 +332,12 @@ PetscErrorCode RebuildMpi(Solver *s, bool initial)
   const double t0 = Wall();
   // positions for the slab test, the ghost selection and the contact search
   if (!initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_X | CUDA_DL_BODIES));
-  int out = 0;
-  for (int i = 0; i < s->np; ++i) {
-    const double xi = s->x[3 * (size_t)i];
-    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++out;
-  }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_INT, MPI_SUM, m.comm));
+  int out;
+  PetscCall(SolverOutsideSlabCount(s, &out));
   // SolverMigrate carries (and may reorder) every rank's state arrays
   if (out > 0 && !initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_PARTICLES));
-  bool migrated = false;
-  PetscCall(SolverMigrateIfNeeded(s, &migrated));
+  const bool migrated = out > 0;
+  if (migrated) PetscCall(SolverMigrate(s));
   PetscCall(SolverBuildGhostSet(s)); // host arrays: np owned + ghosts
   CudaParticleSet ps;
   ps.n_owned = s->np, ps.n_total = s->P.n_total, ps.P = s->P;

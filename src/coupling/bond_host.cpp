@@ -419,17 +419,7 @@ void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv)
 {
   for (int a = 0; a < bi.nb; ++a) {
     const int j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    const int *nbr = &bi.nbr[j0];
-    const double *w = &bi.w[j0];
-    double u_c[3] = {0, 0, 0}, v_c[3] = {0, 0, 0};
-    for (int i = 0; i < nn; ++i) {
-      const int j = nbr[i];
-      for (int d = 0; d < 3; ++d) {
-        u_c[d] += w[i] * (P.x[3 * j + d] - P.x0[3 * j + d]);
-        v_c[d] += w[i] * P.v[3 * j + d];
-      }
-    }
-    for (int d = 0; d < 3; ++d) uv[6 * (size_t)a + d] = u_c[d], uv[6 * (size_t)a + 3 + d] = v_c[d];
+    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], P.x, P.x0, P.v, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3);
   }
 }
 

@@ -118,18 +118,27 @@ PetscErrorCode SolverBuildGhostSet(Solver *s)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated)
+PetscErrorCode SolverOutsideSlabCount(Solver *s, int *out)
 {
   SolverMpi &m = s->mpi;
   PetscFunctionBeginUser;
-  // Particles outside their slab are still handled correctly until now (the
-  // ghost layer covers the drift); at a rebuild they move to their owner.
-  int out = 0;
+  int n = 0;
   for (int i = 0; i < s->np; ++i) {
     const double xi = s->x[3 * (size_t)i];
-    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++out;
+    if (!(xi >= m.slab_lo && xi < m.slab_hi)) ++n;
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_INT, MPI_SUM, m.comm));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_SUM, m.comm));
+  *out = n;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated)
+{
+  PetscFunctionBeginUser;
+  // Particles outside their slab are still handled correctly until now (the
+  // ghost layer covers the drift); at a rebuild they move to their owner.
+  int out;
+  PetscCall(SolverOutsideSlabCount(s, &out));
   if (out > 0) PetscCall(SolverMigrate(s));
   if (migrated) *migrated = out > 0;
   PetscFunctionReturn(0);

@@ -101,6 +101,8 @@ PetscErrorCode SolverHaloSendRecv(SolverMpi *m, int stride);
 // every per-particle array resized to np + ghosts (the ghost slots are not
 // filled: the caller refreshes them).
 PetscErrorCode SolverBuildGhostSet(Solver *s);
+// Particles outside their rank's slab, summed over ranks (collective).
+PetscErrorCode SolverOutsideSlabCount(Solver *s, int *out);
 // SolverMigrate when any rank holds a particle outside its slab (collective);
 // *migrated (may be null) tells whether it ran.
 PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated);
