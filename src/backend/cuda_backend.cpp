@@ -204,7 +204,7 @@ PetscErrorCode SyncScalarsMpi(Solver *s)
   RC_DEVCALL(cb, CudaDevSync(cb->dev, &cb->sc));
   cb->n_syncs++;
   int failed = cb->sc.frozen;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, s->mpi.comm));
+  PetscCall(ParMax(s->mpi, &failed, 1));
   if (failed) PetscCall(FailureMpi(s));
   PetscCheck(cb->sc.step == s->step, PETSC_COMM_SELF, PETSC_ERR_PLIB, "CUDA backend: device at step %lld, host at step %lld", cb->sc.step,
              s->step);
@@ -214,7 +214,7 @@ PetscErrorCode SyncScalarsMpi(Solver *s)
   CopyScalars(s, cb->sc);
   std::vector<double> f;
   for (const BodyState &b : s->bodies) f.insert(f.end(), b.interface_force, b.interface_force + 3), f.insert(f.end(), b.impulse, b.impulse + 3);
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, f.data(), (int)f.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  PetscCall(ParSum(s->mpi, f.data(), (int)f.size()));
   for (size_t b = 0; b < s->bodies.size(); ++b)
     for (int d = 0; d < 3; ++d) s->bodies[b].interface_force[d] = f[6 * b + d], s->bodies[b].impulse[d] = f[6 * b + 3 + d];
   if (cb->timing) {
@@ -305,17 +305,17 @@ PetscErrorCode RebuildIfDue(Solver *s)
 
 // Ghosts' fields of the given kind from the neighbours (SolverNeighbors'
 // and SolverHaloMomentum's exchanges): packed on the device, exchanged
-// through the host buffers of SolverMpi, written into the ghost slots.
+// through the host buffers of ParComm (parallel/par_comm.hpp), written into the ghost slots.
 PetscErrorCode HaloRefresh(Solver *s, int kind)
 {
   CudaBackend *cb = Get(s);
-  SolverMpi &m = s->mpi;
+  ParComm &m = s->mpi;
   PetscFunctionBeginUser;
   const double t0 = Wall();
   const int stride = CudaDevHaloStride(cb->dev, kind);
   for (int side = 0; side < 2; ++side) m.sbuf[side].resize(m.send[side].size() * stride);
   RC_DEVCALL(cb, CudaDevHaloPack(cb->dev, kind, m.sbuf[0].data(), m.sbuf[1].data()));
-  PetscCall(SolverHaloSendRecv(&m, stride));
+  PetscCall(ParHaloSendRecv(&m, stride));
   RC_DEVCALL(cb, CudaDevHaloUnpack(cb->dev, kind, m.rbuf[0].data(), m.rbuf[1].data()));
   m.t_halo += Wall() - t0;
   PetscFunctionReturn(0);
@@ -329,13 +329,13 @@ PetscErrorCode HaloRefresh(Solver *s, int kind)
 PetscErrorCode RebuildMpi(Solver *s, bool initial)
 {
   CudaBackend *cb = Get(s);
-  SolverMpi &m = s->mpi;
+  ParComm &m = s->mpi;
   PetscFunctionBeginUser;
   const double t0 = Wall();
   // positions for the slab test, the ghost selection and the contact search
   if (!initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_X | CUDA_DL_BODIES));
   int out;
-  PetscCall(SolverOutsideSlabCount(s, &out));
+  PetscCall(ParCountOutside(&s->mpi, s->x.data(), s->np, &out));
   // SolverMigrate carries (and may reorder) every rank's state arrays
   if (out > 0 && !initial) RC_DEVCALL(cb, CudaDevDownload(cb->dev, CUDA_DL_PARTICLES));
   const bool migrated = out > 0;
@@ -368,7 +368,7 @@ PetscErrorCode RebuildMpi(Solver *s, bool initial)
 PetscErrorCode StepMpi(Solver *s)
 {
   CudaBackend *cb = Get(s);
-  SolverMpi &m = s->mpi;
+  ParComm &m = s->mpi;
   PetscFunctionBeginUser;
   if (s->dt != cb->dt_uploaded) {
     RC_DEVCALL(cb, CudaDevSetDt(cb->dev, s->dt));
@@ -377,7 +377,7 @@ PetscErrorCode StepMpi(Solver *s)
   // the last step's flags: failure, and the pause that asks for new lists
   RC_DEVCALL(cb, CudaDevSync(cb->dev, &cb->sc));
   int flag[2] = {cb->sc.frozen, cb->sc.paused};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, flag, 2, MPI_INT, MPI_MAX, m.comm));
+  PetscCall(ParMax(m, flag, 2));
   if (flag[0]) PetscCall(FailureMpi(s));
   PetscCheck(cb->sc.step == s->step, PETSC_COMM_SELF, PETSC_ERR_PLIB, "CUDA backend: device at step %lld, host at step %lld", cb->sc.step,
              s->step);
@@ -390,7 +390,7 @@ PetscErrorCode StepMpi(Solver *s)
   RC_DEVCALL(cb, CudaDevStepPart1(cb->dev, &cb->mid));
   {
     const double t0 = Wall();
-    if (!cb->mid.empty()) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, cb->mid.data(), (int)cb->mid.size(), MPI_DOUBLE, MPI_SUM, m.comm));
+    PetscCall(ParSum(m, cb->mid.data(), (int)cb->mid.size()));
     m.t_body_reduce += Wall() - t0;
   }
   PetscCall(HaloRefresh(s, CUDA_HALO_MOMENTUM));
@@ -426,7 +426,7 @@ PetscErrorCode CudaBackendSetup(Solver *s)
   char err[512] = {0};
   CudaDevCount(&ndev, err, sizeof(err));
   PetscCheck(ndev > 0, PETSC_COMM_WORLD, PETSC_ERR_SUP, "-backend cuda: no CUDA device available%s%s", err[0] ? ": " : "", err);
-  if (!device_set) cb->device = SolverMpiDeviceIndex(s->mpi, ndev); // 0 on one rank
+  if (!device_set) cb->device = ParDeviceIndex(s->mpi, ndev); // 0 on one rank
   PetscCheck(cb->device >= 0 && cb->device < ndev, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
              "-cuda_device %" PetscInt_FMT ": expected 0..%d", cb->device, ndev - 1);
   PetscCheck(s->P.n_owned == s->P.n_total, PETSC_COMM_SELF, PETSC_ERR_SUP, "-backend cuda: ghost particles are not supported");

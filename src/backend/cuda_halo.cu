@@ -1,6 +1,6 @@
 // Ghost fields of the CUDA backend on several MPI ranks (solver/halo.hpp):
 // the send lists' fields gathered on the device into one packed buffer and
-// copied to the host (the ranks exchange them there, SolverHaloSendRecv),
+// copied to the host (the ranks exchange them there, ParHaloSendRecv),
 // and what came back scattered into the ghost slots. The packed layout is
 // halo.cpp's: per particle, the fields one after the other.
 #include "backend/cuda_common.cuh"

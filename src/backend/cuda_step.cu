@@ -238,7 +238,7 @@ struct BondArgs {
   BondHist *hist;
   double *F;
   const double *bx, *bX0, *bv; // bar nodes
-  double share;                // the node part of the work: 1, or SolverMpi::body_share with several ranks
+  double share;                // the node part of the work: 1, or ParComm::body_share with several ranks
 };
 
 // uv: with several ranks, the concrete displacement and velocity at each node
@@ -493,7 +493,7 @@ struct FinArgs {
   int cbody[CUDA_MAX_CONTACTS];
   double cmargin[CUDA_MAX_CONTACTS];
   double skin;
-  double share; // replicated terms (bodies, the bond's force on the bar): 1, or SolverMpi::body_share
+  double share; // replicated terms (bodies, the bond's force on the bar): 1, or ParComm::body_share
 };
 
 __global__ void __launch_bounds__(BS_FIN) FinalizeKernel(CudaScalars *S, const int *skip, const double *red, const CudaRedRange *ranges, FinArgs fa)

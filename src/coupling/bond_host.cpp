@@ -306,7 +306,7 @@ void BondBuildStencils(BondInterface *bi, const FemBody &bar, const double *x0, 
 }
 
 PetscErrorCode BondSetup(const BondLaw &law, const BondParams &par, const FemBody &bar, int nb, const int node[], const double tangent[],
-                         const double area[], const SphParticles &P, int np_use, BondInterface *bi)
+                         const double area[], const SphParticles &P, int np_use, BondInterface *bi, const BondStencilSum *split)
 {
   PetscFunctionBeginUser;
   PetscCall(BondParamsCheck(par));
@@ -319,17 +319,26 @@ PetscErrorCode BondSetup(const BondLaw &law, const BondParams &par, const FemBod
 
   BondBuildStencils(bi, bar, P.x0, np_use);
   const double rs = SphKernelSupport(par.h);
+  // Per node: the Shepard sum of the raw weights [0, nb), then the inverse
+  // concrete mass [nb, 2 nb), each summed over the parts of a split stencil.
+  std::vector<double> sums(2 * (size_t)nb, 0.0);
+  for (int a = 0; a < nb; ++a)
+    for (int i = bi->nbr_start[a]; i < bi->nbr_start[a + 1]; ++i) sums[a] += bi->w[i];
+  if (split) PetscCall(split->sum(split->ctx, sums.data(), nb));
+  bi->w_norm.assign(sums.begin(), sums.begin() + nb);
   for (int a = 0; a < nb; ++a) {
     const int first = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - first;
     const double *X = bar.X0 + 3 * (size_t)node[a];
-    double wsum = 0.0;
-    for (int i = first; i < first + nn; ++i) wsum += bi->w[i];
-    PetscCheck(wsum > 0.0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+    PetscCheck(sums[a] > 0.0, split ? split->comm : PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "bond: bar node %d (node %d at %g %g %g m) has no concrete particle within 2h = %g m; check the cover and -sph_h_factor", a,
                node[a], X[0], X[1], X[2], rs);
-    for (int i = first; i < first + nn; ++i) bi->w[i] /= wsum;
+    for (int i = first; i < first + nn; ++i) bi->w[i] /= sums[a];
+    sums[nb + a] = BondConcreteInvMass(nn, &bi->nbr[first], &bi->w[first], P.mass);
+  }
+  if (split) PetscCall(split->sum(split->ctx, sums.data() + nb, nb));
+  for (int a = 0; a < nb; ++a) {
     // Tie stiffness and damping from the masses of the node and the concrete point.
-    const double m_c = BondConcreteMass(nn, &bi->nbr[first], &bi->w[first], P.mass);
+    const double m_c = 1.0 / sums[nb + a];
     const bool fixed = bar.fixed && (bar.fixed[node[a]] & FIX_ALL) == FIX_ALL;
     const double m_a = fixed ? -1.0 : bar.mass[node[a]];
     const double k = BondTieStiffness(par, m_a, m_c, area[a]);
@@ -338,6 +347,14 @@ PetscErrorCode BondSetup(const BondLaw &law, const BondParams &par, const FemBod
     bi->c_perp[a] = 2.0 * par.tie_damping * std::sqrt(k * m_red);
   }
   PetscFunctionReturn(0);
+}
+
+void BondRestencil(BondInterface *bi, const FemBody &bar, const double *x0, int np)
+{
+  BondBuildStencils(bi, bar, x0, np);
+  // The same weights as at set-up: W(|x0_j - X0_a|) / (the Shepard sum then).
+  for (int a = 0; a < bi->nb; ++a)
+    for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) bi->w[k] /= bi->w_norm[a];
 }
 
 PetscErrorCode BondSetTangents(BondInterface *bi, const double tangent[])

@@ -88,6 +88,7 @@ struct BondInterface {
   std::vector<int> nbr_start; // [nb+1] CSR of the concrete neighbours
   std::vector<int> nbr;       // particle indices
   std::vector<double> w;      // Shepard weights (sum 1 per node)
+  std::vector<double> w_norm; // [nb] the sum of the raw weights at set-up (BondRestencil)
   std::vector<BondHist> hist; // [nb]
   std::vector<double> F;      // [3 nb] force on each node at the last BondApply, N
   std::vector<double> u_work; // [3 n_total] scratch of BondApply: particle displacements x - x0
@@ -105,11 +106,26 @@ void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv);
 // BondApply with the concrete motion uv[6 nb] (BondMotionAll, summed over ranks) given.
 void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res);
 
+// Where a node's stencil is split over several parties (the solver's ranks,
+// each with its own particles: solver/bond_dist.cpp), sum(ctx, a, n) sums
+// a[n] over them in place (collective); comm: for the errors every party
+// finds alike.
+struct BondStencilSum {
+  PetscErrorCode (*sum)(void *ctx, double *a, int n);
+  void *ctx;
+  MPI_Comm comm;
+};
+
 // node[nb]: bar nodes to bond; tangent[3 nb]: bar axis at each (normalised
 // here); area[nb]: perimeter share x tributary length, m^2. Neighbours are
 // the particles j < np_use within 2h of the node's REFERENCE position (X0 vs x0).
+// split: the stencils are parts of split ones (their Shepard sums and
+// concrete masses summed by split->sum); null: whole.
 PetscErrorCode BondSetup(const BondLaw &law, const BondParams &par, const FemBody &bar, int nb, const int node[], const double tangent[],
-                         const double area[], const SphParticles &P, int np_use, BondInterface *bi);
+                         const double area[], const SphParticles &P, int np_use, BondInterface *bi, const BondStencilSum *split = nullptr);
+// New stencils over the particles j < np (x0: reference positions) with the
+// Shepard sums of BondSetup (bi->w_norm): after the particles were exchanged.
+void BondRestencil(BondInterface *bi, const FemBody &bar, const double *x0, int np);
 // The per-node data of BondSetup (nodes, areas, tangents, zero history),
 // checked; the stencils and tie stiffnesses are left to the caller.
 PetscErrorCode BondInitNodes(BondInterface *bi, const FemBody &bar, int nb, const int node[], const double tangent[], const double area[]);

@@ -61,12 +61,13 @@ RC_HDI void BondConcreteMotion(int nnb, const int *nbr, const double *w, const d
   }
 }
 
-// Effective mass of the interpolated concrete point: 1 / sum_j w_j^2 / m_j.
-RC_HDI double BondConcreteMass(int nnb, const int *nbr, const double *w, const double *pm)
+// Inverse effective mass of the interpolated concrete point, sum_j w_j^2 / m_j
+// (over this stencil; its mass is 1 / the sum over every part of the stencil).
+RC_HDI double BondConcreteInvMass(int nnb, const int *nbr, const double *w, const double *pm)
 {
   double inv = 0.0;
   for (int i = 0; i < nnb; ++i) inv += w[i] * w[i] / pm[nbr[i]];
-  return 1.0 / inv;
+  return inv;
 }
 
 // Transverse tie stiffness of a node (m_a <= 0: bar node fixed, rigid).
@@ -120,7 +121,7 @@ RC_HDI int BondNodeForceAt(const BondLaw &law, int n, const double *bx, const do
 // Adds node a's work rate F_a . (share v_a - v_c) to *w, direction by
 // direction (F_a the force on the bar node, v_a its velocity, v_c the
 // concrete's at it; share 1, or with several ranks the rank's part of the
-// replicated node term: SolverMpi::body_share).
+// replicated node term: ParComm::body_share).
 RC_HDI void BondNodeWorkAdd(const double F[3], const double v_a[3], const double v_c[3], double share, double *w)
 {
   for (int d = 0; d < 3; ++d) *w += F[d] * (share * v_a[d] - v_c[d]);

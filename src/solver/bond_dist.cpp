@@ -1,73 +1,25 @@
 // Bar-concrete bond with the particles split over ranks (see halo.hpp):
 // replicated bar nodes and bond history, stencils of owned particles with the
-// global Shepard weights, the concrete motion at each node summed over ranks.
-#include <petsctime.h>
-
-#include <algorithm>
-#include <cmath>
-#include <cstring>
-
+// global Shepard weights (BondSetup's, its sums taken over ranks by the
+// parallel layer), the concrete motion at each node summed over ranks.
 #include "solver/halo.hpp"
 #include "solver/solver.hpp"
-#include "sph/sph_kernel.hpp"
 
 namespace
 {
-double Wall()
-{
-  PetscLogDouble t;
-  PetscTime(&t);
-  return t;
-}
-
-// Stencil of every bar node over the owned particles (raw kernel weights).
-void LocalStencils(const Solver *s, const FemBody &bar, BondInterface *bi) { BondBuildStencils(bi, bar, s->x0.data(), s->np); }
+// The sums of a split stencil: over the ranks (parallel layer).
+PetscErrorCode SumOverRanks(void *ctx, double *a, int n) { return ParSum(*(const ParComm *)ctx, a, n); }
 } // namespace
 
 PetscErrorCode SolverBondSetup(Solver *s, const BondLaw &law, const BondParams &par, int nb, const int node[], const double tangent[],
                                const double area[])
 {
-  BondInterface *bi = &s->bond;
   const FemBody &bar = s->bodies[s->model->cage].fb;
   PetscFunctionBeginUser;
-  if (s->mpi.size == 1) {
-    PetscCall(BondSetup(law, par, bar, nb, node, tangent, area, s->P, s->P.n_owned, bi));
-    PetscFunctionReturn(0);
-  }
-  // BondSetup with no node checks the law and the parameters; the nodes'
-  // data follow its rules, with the sums over the stencils taken over ranks.
-  PetscCall(BondSetup(law, par, bar, 0, node, tangent, area, s->P, s->P.n_owned, bi));
-  PetscCall(BondInitNodes(bi, bar, nb, node, tangent, area));
-  LocalStencils(s, bar, bi);
-  // Global normalisation and effective concrete mass (sum w^2 / m) per node.
-  std::vector<double> sums(2 * (size_t)nb, 0.0);
-  for (int a = 0; a < nb; ++a)
-    for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) sums[a] += bi->w[k];
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums.data(), nb, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
-  s->mpi.bond_wsum.assign(sums.begin(), sums.begin() + nb);
-  for (int a = 0; a < nb; ++a) {
-    const double *X = bar.X0 + 3 * (size_t)node[a];
-    PetscCheck(sums[a] > 0.0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
-               "bond: bar node %d (node %d at %g %g %g m) has no concrete particle within 2h = %g m; check the cover and -sph_h_factor", a,
-               node[a], X[0], X[1], X[2], SphKernelSupport(par.h));
-    double inv = 0.0;
-    for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) {
-      bi->w[k] /= sums[a];
-      inv += bi->w[k] * bi->w[k] / s->mass[bi->nbr[k]];
-    }
-    sums[nb + a] = inv;
-  }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums.data() + nb, nb, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
-  const int fix_all = FEM_FIX_X | FEM_FIX_Y | FEM_FIX_Z;
-  for (int a = 0; a < nb; ++a) {
-    const double m_c = 1.0 / sums[nb + a];
-    const bool fixed = bar.fixed && (bar.fixed[node[a]] & fix_all) == fix_all;
-    const double m_a = fixed ? -1.0 : bar.mass[node[a]];
-    const double k = BondTieStiffness(par, m_a, m_c, area[a]);
-    const double m_red = m_a > 0.0 ? m_a * m_c / (m_a + m_c) : m_c;
-    bi->k_perp[a] = k;
-    bi->c_perp[a] = 2.0 * par.tie_damping * std::sqrt(k * m_red);
-  }
+  // One rank: whole stencils. Several: stencils of the owned particles, their
+  // Shepard sums and concrete masses summed over ranks (the one-rank values).
+  const BondStencilSum split = {SumOverRanks, &s->mpi, s->mpi.comm};
+  PetscCall(BondSetup(law, par, bar, nb, node, tangent, area, s->P, s->P.n_owned, &s->bond, s->mpi.size > 1 ? &split : nullptr));
   PetscFunctionReturn(0);
 }
 
@@ -75,13 +27,10 @@ PetscErrorCode SolverBondRestencil(Solver *s)
 {
   BondInterface *bi = &s->bond;
   PetscFunctionBeginUser;
-  PetscCheck(s->mpi.size > 1 && (int)s->mpi.bond_wsum.size() == bi->nb, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+  PetscCheck(s->mpi.size > 1 && (int)bi->w_norm.size() == bi->nb, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "bond: stencils can only be rebuilt after SolverBondSetup on several ranks");
-  LocalStencils(s, s->bodies[s->model->cage].fb, bi);
+  BondRestencil(bi, s->bodies[s->model->cage].fb, s->x0.data(), s->np);
   bi->motion_step = -1, bi->motion_summed = false; // other stencils
-  // The same weights as at setup: W(|x0_j - X0_a|) / (the global sum then).
-  for (int a = 0; a < bi->nb; ++a)
-    for (int k = bi->nbr_start[a]; k < bi->nbr_start[a + 1]; ++k) bi->w[k] /= s->mpi.bond_wsum[a];
   PetscFunctionReturn(0);
 }
 
@@ -106,9 +55,9 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   }
   bi->motion_step = -1, bi->motion_summed = false;
   if (s->mpi.size > 1 && !summed) {
-    const double t0 = Wall();
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, uv.data(), (int)uv.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
-    s->mpi.t_bond_reduce += Wall() - t0;
+    const double t0 = ParWall();
+    PetscCall(ParSum(s->mpi, uv.data(), (int)uv.size()));
+    s->mpi.t_bond_reduce += ParWall() - t0;
   }
   // MPI: the node forces are the same on every rank (bar.f is already summed
   // over ranks: SolverReduceBodyForces ran before); particles get theirs here.

@@ -222,9 +222,9 @@ PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
   Energies eg;
   PetscCall(SolverEnergiesGlobal(s, &eg));
   long long ps = s->particle_steps;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ps, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, &ps, 1));
   long long np_global = s->np;
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &np_global, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, &np_global, 1));
   std::vector<double> sc = {s->t,
                             s->dt,
                             (double)s->step,
@@ -399,7 +399,7 @@ PetscErrorCode SolverCheckpointWrite(Solver *s)
       errno = 0;
       if (PetscViewerDestroy(&viewer) && !err) err = errno ? errno : EIO;
     }
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &err, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+    PetscCall(ParMax(s->mpi, &err, 1));
     if (err && s->mpi.rank == 0) std::remove(tmp.c_str());
     PetscCheck(!err, PETSC_COMM_WORLD, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint %s (%s)", tmp.c_str(), std::strerror(err));
   }

@@ -119,7 +119,7 @@ PetscErrorCode EnergyBudgetRecord(Solver *s)
       v[COL_STEEL_STORED] += EnergyElasticStored(&cage.stress[6 * (size_t)e], el.E, el.nu, cage.vol0[e]);
     }
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, v, COL_COUNT, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, v, COL_COUNT));
   v[COL_STEEL_PLASTIC] = v[COL_STEEL_WORK] - v[COL_STEEL_STORED];
   Energies e;
   PetscCall(SolverEnergiesGlobal(s, &e));

@@ -218,7 +218,7 @@ bool FragmentRecorderDue(const Solver *s)
 PetscErrorCode FragmentRecorderRun(Solver *s)
 {
   FragmentRecorder &r = s->fragments;
-  const SolverMpi &mpi = s->mpi;
+  const ParComm &mpi = s->mpi;
   const int NF = 10; // id, x[3], v[3], mass, failed, damage
   PetscFunctionBeginUser;
   std::vector<double> mine((size_t)NF * s->np);

@@ -24,14 +24,14 @@
 //
 // Energies: Solver::e holds this rank's share (sums over owned particles and
 // local contact pairs; the gravity work of the replicated nodes counted on
-// rank 0 only, by SolverMpi::body_share; each element's internal and
+// rank 0 only, by ParComm::body_share; each element's internal and
 // hourglass energy on the rank that steps it); SolverEnergiesGlobal sums them.
 //
-// GPU (-backend cuda): one device per rank, SolverMpiDeviceIndex (the rank
+// GPU (-backend cuda): one device per rank, ParDeviceIndex (the rank
 // within its node modulo the device count). The backend runs the same calls
 // around its device arrays (backend/cuda_backend.cpp): the ghosts' fields
 // are packed on the device and exchanged through host buffers
-// (SolverHaloSendRecv); the rebuild test is reduced over ranks; at a rebuild
+// (ParHaloSendRecv); the rebuild test is reduced over ranks; at a rebuild
 // the positions (and, when a particle left its slab, the whole state) come
 // back for SolverMigrateIfNeeded and SolverBuildGhostSet; the node forces of
 // the contact bodies and the bond's concrete motion are summed over ranks in
@@ -44,33 +44,15 @@
 
 #include "coupling/bond_host.hpp"
 #include "coupling/contact_host.hpp"
+#include "parallel/par_comm.hpp"
 
 struct Solver;
 struct Energies;
 
-struct SolverMpi {
-  MPI_Comm comm = MPI_COMM_NULL;
-  int rank = 0, size = 1;
-  int node_rank = 0;                // rank among the ranks of this host (GPU choice)
-  int left = -1, right = -1;        // neighbour ranks along x (MPI_PROC_NULL at the ends)
-  double slab_lo = 0, slab_hi = 0;  // owned slab of x (-/+ huge at the ends), m
-  double width = 0;                 // ghost layer 2h + skin, m
-  double body_share = 1;            // 1 on rank 0, 0 elsewhere: replicated terms counted once
-
-  // Ghost set (rebuilt with the neighbour lists): owned indices sent to the
-  // left [0] and right [1] neighbour, ghosts received from each.
-  std::vector<int> send[2];
-  int nrecv[2] = {0, 0};
-  std::vector<double> sbuf[2], rbuf[2];
-
-  // Bond (more than one rank): global Shepard normalisation of each bar node.
-  std::vector<double> bond_wsum;
-
-  // Counters and timers (seconds) for the report.
-  long long n_migrations = 0, n_migrated = 0, n_ghost_builds = 0;
-  double t_halo = 0, t_body_reduce = 0, t_bond_reduce = 0, t_migrate = 0;
-};
-
+// The solver's use of the parallel layer (parallel/par_comm.hpp, which moves
+// and sums arrays and knows no physics): which particle fields travel, which
+// sums a step needs. Solver::mpi is its ParComm.
+//
 // Slab, neighbours and ghost width from the model (called by SolverCreate).
 PetscErrorCode SolverMpiSetup(Solver *s);
 
@@ -97,17 +79,12 @@ PetscErrorCode SolverNeighbors(Solver *s);
 // Ghost refresh before the momentum pass.
 PetscErrorCode SolverHaloMomentum(Solver *s);
 // Pieces of SolverNeighbors that the CUDA backend (one GPU per rank) runs
-// around its device arrays:
-// m.sbuf[side] (send[side].size() x stride doubles, filled by the caller) go
-// to the left / right neighbour; m.rbuf[side] (nrecv[side] x stride) receive
-// theirs (the ghosts' slots from the left come first).
-PetscErrorCode SolverHaloSendRecv(SolverMpi *m, int stride);
+// around its device arrays (with ParHaloSendRecv and ParCountOutside of the
+// parallel layer, parallel/par_comm.hpp):
 // New ghost set from the owned positions s->x: send lists, receive counts,
 // every per-particle array resized to np + ghosts (the ghost slots are not
 // filled: the caller refreshes them).
 PetscErrorCode SolverBuildGhostSet(Solver *s);
-// Particles outside their rank's slab, summed over ranks (collective).
-PetscErrorCode SolverOutsideSlabCount(Solver *s, int *out);
 // SolverMigrate when any rank holds a particle outside its slab (collective);
 // *migrated (may be null) tells whether it ran.
 PetscErrorCode SolverMigrateIfNeeded(Solver *s, bool *migrated);
@@ -153,7 +130,5 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res);
 // This rank's share of the bond work increment (sums to BondWorkIncrement's).
 PetscErrorCode SolverBondWorkIncrement(Solver *s, double dt, double *dW);
 
-// Device for this rank with ndev devices on its host.
-int SolverMpiDeviceIndex(const SolverMpi &mpi, int ndev);
 // Prints the MPI cost summary (rank count, halo, body reduce vs step).
 PetscErrorCode SolverMpiReport(Solver *s, double wall);

@@ -78,7 +78,7 @@ PetscErrorCode SpecimenRow(Solver *s, std::vector<double> &row)
     const int k = x0 < dx ? 0 : x0 > L - dx ? 1 : -1;
     if (k >= 0) cu[2 * k] += s->x[3 * p] - x0, cu[2 * k + 1] += 1;
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, cu, 4, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, cu, 4));
   const double plate = m->plate >= 0 ? s->bodies[m->plate].interface_force[0] : 0.0;
   s->pull_force = tension[0];
   row.insert(row.end(), {tension[0], tension[1], disp[0], disp[1], ub[0], ub[1], cu[1] > 0 ? cu[0] / cu[1] : 0.0,
@@ -128,7 +128,7 @@ PetscErrorCode SolverRecordHistory(Solver *s)
     if (s->failed[p] == 0.0) w[0] += u, w[1] += 1;
     w[2] += u, w[3] += 1;
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &win[0][0], 12, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, &win[0][0], 12));
   double u_win[3];
   for (int g = 0; g < 3; ++g) u_win[g] = win[g][1] > 0 ? win[g][0] / win[g][1] : win[g][3] > 0 ? win[g][2] / win[g][3] : 0.0;
   s->support_settlement[0] = u_win[1], s->support_settlement[1] = u_win[2];
@@ -137,7 +137,7 @@ PetscErrorCode SolverRecordHistory(Solver *s)
   double ke[3];
   SolverKineticEnergy(s, ke);
   double conc_ke = ke[0];
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &conc_ke, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, &conc_ke, 1));
   Energies e; // summed over ranks
   PetscCall(SolverEnergiesGlobal(s, &e));
   const double total = conc_ke + ke[1] + ke[2] + e.internal + e.hourglass + e.av + e.as + e.contact + e.bond;

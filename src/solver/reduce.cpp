@@ -1,31 +1,20 @@
-// Sums over ranks: node forces on the replicated bodies (interface and the
-// partial internal forces of each rank's elements), energies, the contact
-// springs' stable step; the element split itself and the gathering of the
-// element states; the MPI cost report (see halo.hpp).
-#include <petsctime.h>
-
+// What the solver sums over ranks (with the parallel layer's primitives,
+// parallel/par_comm.hpp): node forces on the replicated bodies (interface
+// and the partial internal forces of each rank's elements), energies, the
+// contact springs' stable step; the element split itself and the gathering
+// of the element states; the MPI cost report (see halo.hpp).
 #include <algorithm>
 #include <cmath>
 
 #include "solver/halo.hpp"
 #include "solver/solver.hpp"
 
-namespace
-{
-double Wall()
-{
-  PetscLogDouble t;
-  PetscTime(&t);
-  return t;
-}
-} // namespace
-
 PetscErrorCode SolverReduceBodyForces(Solver *s)
 {
-  SolverMpi &m = s->mpi;
+  ParComm &m = s->mpi;
   PetscFunctionBeginUser;
   if (m.size == 1) PetscFunctionReturn(0);
-  const double t0 = Wall();
+  const double t0 = ParWall();
   // One message for all bodies: node forces (gravity counted on rank 0 only,
   // contact on the rank owning the particle) and the interface sums.
   std::vector<double> buf;
@@ -39,7 +28,7 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
   BondInterface &bi = s->bond;
   const bool motion = s->has_bond && bi.motion_step == s->step && bi.motion.size() == 6 * (size_t)bi.nb;
   if (motion) buf.insert(buf.end(), bi.motion.begin(), bi.motion.end());
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, m.comm));
+  PetscCall(ParSum(m, buf.data(), (int)buf.size()));
   size_t k = 0;
   for (BodyState &b : s->bodies) {
     for (double &f : b.f) f = buf[k++];
@@ -49,18 +38,17 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
     for (double &u : bi.motion) u = buf[k++];
     bi.motion_summed = true;
   }
-  m.t_body_reduce += Wall() - t0;
+  m.t_body_reduce += ParWall() - t0;
   PetscFunctionReturn(0);
 }
 
 void SolverBodyOwnership(Solver *s)
 {
-  const SolverMpi &m = s->mpi;
+  const ParComm &m = s->mpi;
   const bool split = s->set.backend != SOLVER_BACKEND_CUDA;
   for (BodyState &b : s->bodies) {
-    const long long ne = b.fb.ne;
-    b.own_begin = split ? (int)(ne * m.rank / m.size) : 0;
-    b.own_end = split ? (int)(ne * (m.rank + 1) / m.size) : (m.rank == 0 ? (int)ne : 0);
+    if (split) ParOwnRange(m, b.fb.ne, &b.own_begin, &b.own_end);
+    else b.own_begin = 0, b.own_end = m.rank == 0 ? (int)b.fb.ne : 0;
   }
 }
 
@@ -68,28 +56,14 @@ PetscErrorCode SolverSyncBodyElements(Solver *s)
 {
   PetscFunctionBeginUser;
   if (s->mpi.size == 1 || s->set.backend == SOLVER_BACKEND_CUDA) PetscFunctionReturn(0);
-  const double t0 = Wall();
-  // The owners' values, zeros elsewhere, summed: one message for all bodies.
-  std::vector<double> buf;
-  for (const BodyState &b : s->bodies) {
-    const std::vector<double> *arr[] = {&b.stress, &b.eps_p, &b.hg, &b.work};
-    for (const std::vector<double> *a : arr) {
-      if (a->empty()) continue;
-      const size_t per = a->size() / (size_t)b.fb.ne, k0 = buf.size();
-      buf.resize(k0 + a->size(), 0.0);
-      std::copy(a->begin() + per * b.own_begin, a->begin() + per * b.own_end, buf.begin() + k0 + per * b.own_begin);
-    }
-  }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, s->mpi.comm));
-  size_t k = 0;
-  for (BodyState &b : s->bodies) {
-    std::vector<double> *arr[] = {&b.stress, &b.eps_p, &b.hg, &b.work};
-    for (std::vector<double> *a : arr) {
-      std::copy(buf.begin() + k, buf.begin() + k + a->size(), a->begin());
-      k += a->size();
-    }
-  }
-  s->mpi.t_body_reduce += Wall() - t0;
+  const double t0 = ParWall();
+  // Each element's state from the rank that steps it.
+  std::vector<ParShare> shares;
+  for (BodyState &b : s->bodies)
+    for (std::vector<double> *a : {&b.stress, &b.eps_p, &b.hg, &b.work})
+      if (!a->empty()) shares.push_back({a, a->size() / (size_t)b.fb.ne, b.own_begin, b.own_end});
+  PetscCall(ParGatherShares(s->mpi, shares));
+  s->mpi.t_body_reduce += ParWall() - t0;
   PetscFunctionReturn(0);
 }
 
@@ -99,7 +73,7 @@ PetscErrorCode SolverEnergiesGlobal(const Solver *s, Energies *e)
   *e = s->e;
   if (s->mpi.size == 1) PetscFunctionReturn(0);
   double a[7] = {e->internal, e->hourglass, e->av, e->as, e->contact, e->bond, e->external};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, a, 7, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  PetscCall(ParSum(s->mpi, a, 7));
   e->internal = a[0], e->hourglass = a[1], e->av = a[2], e->as = a[3], e->contact = a[4], e->bond = a[5], e->external = a[6];
   PetscFunctionReturn(0);
 }
@@ -116,23 +90,23 @@ PetscErrorCode SolverContactStableDt(const Solver *s, const ContactInterface &ci
   std::vector<double> node_row;
   double w2;
   ContactStableDtRows(ci, P, B, node_row, &w2);
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, node_row.data(), B.nn, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  PetscCall(ParSum(s->mpi, node_row.data(), B.nn));
   *dt = ContactStableDtFromRows(ci, B, node_row, w2);
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dt, 1, MPI_DOUBLE, MPI_MIN, s->mpi.comm));
+  PetscCall(ParMin(s->mpi, dt, 1));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SolverMpiReport(Solver *s, double wall)
 {
-  const SolverMpi &m = s->mpi;
+  const ParComm &m = s->mpi;
   PetscFunctionBeginUser;
   if (m.size == 1 || s->step == 0) PetscFunctionReturn(0);
   // Largest over ranks (the slowest rank sets the pace).
   double t[4] = {m.t_halo, m.t_body_reduce, m.t_bond_reduce, m.t_migrate};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, t, 4, MPI_DOUBLE, MPI_MAX, m.comm));
+  PetscCall(ParMax(m, t, 4));
   int n[2] = {s->np, s->np};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n[0], 1, MPI_INT, MPI_MIN, m.comm));
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n[1], 1, MPI_INT, MPI_MAX, m.comm));
+  PetscCall(ParMin(m, &n[0], 1));
+  PetscCall(ParMax(m, &n[1], 1));
   const double per = 1e6 / (double)s->step;
   PetscCall(PetscPrintf(m.comm,
                         "rcimpact: MPI %d ranks: %.1f us/step; ghost exchange %.1f us/step, body-force allreduce %.1f us/step (%.2f%% of "

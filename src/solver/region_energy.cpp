@@ -92,7 +92,7 @@ PetscErrorCode RegionRecorderRecord(Solver *s)
     if (!b.work.empty()) RegionTakeWorkCells(b.own_end - b.own_begin, b.work.data() + b.own_begin, r.cell_left.data() + b.own_begin, dc, dc + 2);
     for (int k = 0; k < 4; ++k) dE[k] += dc[k];
   }
-  if (s->mpi.size > 1) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dE, 4, MPI_DOUBLE, MPI_SUM, s->mpi.comm));
+  PetscCall(ParSum(s->mpi, dE, 4));
   r.E[0] += dE[0], r.E[1] += dE[1];
   r.W_net[0] += dE[2], r.W_net[1] += dE[3];
   const double En = r.E[r.near], Ef = r.E[1 - r.near];

@@ -26,7 +26,7 @@ int SignalSeen(const Solver *s)
   int sig = caught_signal;
   if (s->mpi.size > 1) {
     if (s->step % 16 != 0) return 0;
-    if (MPI_Allreduce(MPI_IN_PLACE, &sig, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD) != MPI_SUCCESS) return 0;
+    if (ParMax(s->mpi, &sig, 1)) return 0;
   }
   return sig;
 }
@@ -63,7 +63,7 @@ PetscErrorCode MeanNeighbors(const Solver *s, double *in_list, double *in_suppor
         if (d2 < r2) c[2] += 1;
       }
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, c, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, c, 3));
   *in_list = c[0] > 0 ? c[1] / c[0] : -1;
   *in_support = c[0] > 0 ? c[2] / c[0] : -1;
   PetscFunctionReturn(0);
@@ -75,7 +75,7 @@ PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &me
   PetscFunctionBeginUser;
   const double wall = Wall() - s->wall_start;
   long long ps[2] = {s->particle_steps, s->particle_steps0};
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, ps, 2, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCall(ParSum(s->mpi, ps, 2));
   w.BeginObject();
   w.String("status", status);
   if (!message.empty()) w.String("message", message);
@@ -243,7 +243,7 @@ PetscErrorCode SolverRun(Solver *s)
     s->e = Energies();
     SolverKineticEnergy(s, ke);
     // MPI: the particles' part summed over ranks, the replicated bodies' once
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ke[0], 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+    PetscCall(ParSum(s->mpi, &ke[0], 1));
     s->e.kinetic0 = ke[0] + ke[1] + ke[2];
     RUN_TRY(HistoryOpen(&s->history, std::string(c->output_dir) + "/history.csv", SolverHistoryColumns(s), -1));
     RUN_TRY(SolverRecordersOpen(s, -1));
@@ -371,7 +371,7 @@ PetscErrorCode SolverRun(Solver *s)
   {
     const double wall = Wall() - s->wall_start;
     long long ps = s->particle_steps - s->particle_steps0; // this process's; MPI: summed over ranks
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &ps, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD));
+    PetscCall(ParSum(s->mpi, &ps, 1));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "rcimpact: %lld steps to t = %.4e s in %.1f s (%.3e particle-steps/s), energy error %.2e\n",
                           s->step, s->t, wall, wall > 0 ? ps / wall : 0.0, s->energy_error));
     PetscCall(SolverMpiReport(s, wall)); // MPI: cost of the halo and the body-force allreduce

@@ -177,7 +177,7 @@ struct Solver {
   std::vector<double> restart_times;
   long long step0 = 0, particle_steps0 = 0;
 
-  SolverMpi mpi; // ranks, slab, ghosts (halo.hpp)
+  ParComm mpi; // ranks, slab, ghosts: the parallel layer (parallel/par_comm.hpp; the solver's use of it: halo.hpp)
 
   PetscLogEvent ev_neighbors, ev_rates, ev_stress, ev_momentum, ev_contact, ev_bond, ev_fem, ev_integrate, ev_output;
   PetscLogEvent ev_reduce, ev_records; // body-force sum over ranks; per-step history and recorders

@@ -33,7 +33,7 @@ PetscErrorCode SolverStableDt(Solver *s, double *dt, std::string *limiter)
     d *= s->set.cfl;
     if (d < best) best = d, *limiter = "bond springs";
   }
-  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &best, 1, MPI_DOUBLE, MPI_MIN, PETSC_COMM_WORLD));
+  PetscCall(ParMin(s->mpi, &best, 1));
   *dt = best;
   PetscFunctionReturn(0);
 }
