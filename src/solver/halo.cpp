@@ -83,12 +83,12 @@ PetscErrorCode SolverMpiSetup(Solver *s)
 
 std::vector<double> &SolverField(Solver *s, int f)
 {
-  static std::vector<double> Solver::*const member[PF_COUNT] = {
-#define RC_PF_MEMBER(m, ...) &Solver::m,
+  static std::vector<double> SolverState::*const member[PF_COUNT] = {
+#define RC_PF_MEMBER(m, ...) &SolverState::m,
       RC_PARTICLE_FIELDS(RC_PF_MEMBER)
 #undef RC_PF_MEMBER
   };
-  return s->*member[f];
+  return static_cast<SolverState *>(s)->*member[f];
 }
 
 std::vector<SolverParticleArray> SolverParticleArrays(Solver *s)

@@ -1,6 +1,8 @@
-// The solver's side of the section, regional-energy and fragment recorders:
-// set-up, their place in the step loop and at the end of the run, and what
-// the CUDA backend must bring back for them (see solver.hpp).
+// The recorders of a run, one list (Recorder, solver.hpp): history, sections,
+// regional energy, fragments, the energy budget; what each writes, when it is
+// due and what the CUDA backend must bring back for it. The run loop walks
+// the list (SolverRecordersOpen / Step / Finish / Close / CudaNeed).
+#include <cmath>
 #include <cstdio>
 
 #include "backend/cuda_backend.hpp"
@@ -26,6 +28,100 @@ PetscErrorCode SolverRecordersSetup(Solver *s)
   PetscFunctionReturn(0);
 }
 
+namespace
+{
+bool Always(const Solver &) { return true; }
+bool Never(const Solver &) { return false; }
+// A row at a fixed interval, due at the first step at or after its time.
+bool At(const Solver &s, double next) { return s.t >= next * (1 - 1e-9); }
+
+// history.csv (and, in the step loop, the energy check after each row).
+PetscErrorCode HistoryOpenCsv(Solver *s, double resume_time)
+{
+  return HistoryOpen(&s->history, std::string(s->model->opt.output_dir) + "/history.csv", SolverHistoryColumns(s), resume_time);
+}
+PetscErrorCode HistoryRecord(Solver *s, std::string *stop)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SolverRecordHistory(s));
+  if (!stop) PetscFunctionReturn(0); // the first row (t = 0)
+  PetscCall(SolverOutputCheck(s)); // a failed write (a full disk) stops the run here
+  s->next_history += s->model->opt.history_interval;
+  if (!(std::fabs(s->energy_error) <= s->set.energy_error_max)) {
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "step %lld, t = %.6e s: energy error %.3e exceeds -energy_error_max %g", s->step, s->t, s->energy_error,
+                  s->set.energy_error_max);
+    *stop = buf;
+  }
+  PetscFunctionReturn(0);
+}
+PetscErrorCode HistoryFinish(Solver *s) { return s->last_history_t < s->t ? SolverRecordHistory(s) : 0; }
+PetscErrorCode HistoryCloseCsv(Solver *s, bool success) { return HistoryClose(&s->history, success); }
+
+// sections.h5 (written whole at the end).
+PetscErrorCode SectionsRecord(Solver *s, std::string *)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SectionRecorderRecord(s));
+  s->sections.next += s->sections.set.interval;
+  PetscFunctionReturn(0);
+}
+PetscErrorCode SectionsFinish(Solver *s) { return s->sections.on && s->sections.last_t < s->t ? SectionRecorderRecord(s) : 0; }
+PetscErrorCode SectionsClose(Solver *s, bool success) { return s->sections.on ? SectionRecorderWrite(s, success) : 0; }
+
+// regions.csv.
+PetscErrorCode RegionsOpen(Solver *s, double resume_time)
+{
+  return s->regions.on ? HistoryOpen(&s->regions.out, std::string(s->model->opt.output_dir) + "/regions.csv", RegionColumns(), resume_time) : 0;
+}
+PetscErrorCode RegionsRecord(Solver *s, std::string *)
+{
+  PetscFunctionBeginUser;
+  PetscCall(RegionRecorderRecord(s));
+  s->regions.next += s->regions.interval;
+  PetscFunctionReturn(0);
+}
+PetscErrorCode RegionsFinish(Solver *s) { return s->regions.on && s->regions.last_t < s->t ? RegionRecorderRecord(s) : 0; }
+PetscErrorCode RegionsClose(Solver *s, bool success) { return HistoryClose(&s->regions.out, success); }
+
+// fragments.csv (the fragment finder at -fragment_times and at the end).
+PetscErrorCode FragmentsOpen(Solver *s, double resume_time)
+{
+  return HistoryOpen(&s->fragments.out, std::string(s->model->opt.output_dir) + "/fragments.csv", FragmentColumns(), resume_time);
+}
+PetscErrorCode FragmentsRecord(Solver *s, std::string *) { return FragmentRecorderRun(s); }
+PetscErrorCode FragmentsFinish(Solver *s) { return s->fragments.label_t < s->t ? FragmentRecorderRun(s) : 0; }
+PetscErrorCode FragmentsClose(Solver *s, bool success) { return HistoryClose(&s->fragments.out, success); }
+
+const std::vector<Recorder> &List()
+{
+  static const std::vector<Recorder> list = {
+      {"history", CUDA_NEED_HISTORY, Always, [](const Solver &s) { return At(s, s.next_history); }, HistoryOpenCsv, HistoryRecord, HistoryFinish,
+       HistoryCloseCsv},
+      {"sections", CUDA_NEED_SECTIONS, [](const Solver &s) { return (bool)s.sections.on; }, [](const Solver &s) { return At(s, s.sections.next); },
+       nullptr, SectionsRecord, SectionsFinish, SectionsClose},
+      {"regions", CUDA_NEED_REGIONS, [](const Solver &s) { return (bool)s.regions.on; }, [](const Solver &s) { return At(s, s.regions.next); },
+       RegionsOpen, RegionsRecord, RegionsFinish, RegionsClose},
+      {"fragments", CUDA_NEED_FIELDS, Always, [](const Solver &s) { return FragmentRecorderDue(&s); }, FragmentsOpen, FragmentsRecord,
+       FragmentsFinish, FragmentsClose},
+      // energy.csv: a row with each field frame (SolverWriteFields), when the state is on the host
+      {"energy", 0, Never, Never, EnergyBudgetOpen, nullptr, nullptr, EnergyBudgetClose},
+  };
+  return list;
+}
+} // namespace
+
+const std::vector<Recorder> &SolverRecorderList() { return List(); }
+
+PetscErrorCode SolverOutputCheck(Solver *s)
+{
+  PetscFunctionBeginUser;
+  PetscCall(HistoryCheck(&s->history));
+  PetscCall(HistoryCheck(&s->regions.out));
+  PetscCall(HistoryCheck(&s->fragments.out));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SolverRecordersOpen(Solver *s, double resume_time)
 {
   const std::string dir = s->model->opt.output_dir;
@@ -34,52 +130,43 @@ PetscErrorCode SolverRecordersOpen(Solver *s, double resume_time)
     // a fresh run: no result of an earlier run in this directory may look like this run's
     for (const char *f : {"sections.h5", "sections.h5.part", "regions.csv", "fragments.csv", "energy.csv"}) std::remove((dir + "/" + f).c_str());
   }
-  if (s->regions.on) PetscCall(HistoryOpen(&s->regions.out, dir + "/regions.csv", RegionColumns(), resume_time));
-  PetscCall(HistoryOpen(&s->fragments.out, dir + "/fragments.csv", FragmentColumns(), resume_time));
-  PetscCall(EnergyBudgetOpen(s, resume_time));
+  for (const Recorder &r : List())
+    if (r.open) PetscCall(r.open(s, resume_time));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SolverRecordersStep(Solver *s)
+PetscErrorCode SolverRecordersStep(Solver *s, std::string *stop)
 {
   PetscFunctionBeginUser;
-  if (s->sections.on && s->t >= s->sections.next * (1 - 1e-9)) {
-    PetscCall(SectionRecorderRecord(s));
-    s->sections.next += s->sections.set.interval;
+  for (const Recorder &r : List()) {
+    if (!r.record || !r.on(*s) || !r.due(*s)) continue;
+    PetscCall(r.record(s, stop));
+    if (stop && !stop->empty()) break;
   }
-  if (s->regions.on && s->t >= s->regions.next * (1 - 1e-9)) {
-    PetscCall(RegionRecorderRecord(s));
-    s->regions.next += s->regions.interval;
-  }
-  if (FragmentRecorderDue(s)) PetscCall(FragmentRecorderRun(s));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SolverRecordersFinish(Solver *s)
 {
   PetscFunctionBeginUser;
-  if (s->sections.on && s->sections.last_t < s->t) PetscCall(SectionRecorderRecord(s));
-  if (s->regions.on && s->regions.last_t < s->t) PetscCall(RegionRecorderRecord(s));
-  if (s->fragments.label_t < s->t) PetscCall(FragmentRecorderRun(s));
+  for (const Recorder &r : List())
+    if (r.finish) PetscCall(r.finish(s));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SolverRecordersClose(Solver *s, bool success)
 {
   PetscFunctionBeginUser;
-  if (s->sections.on) PetscCall(SectionRecorderWrite(s, success));
-  PetscCall(HistoryClose(&s->regions.out, success));
-  PetscCall(HistoryClose(&s->fragments.out, success));
-  PetscCall(EnergyBudgetClose(s, success));
+  for (const Recorder &r : List())
+    if (r.close) PetscCall(r.close(s, success));
   PetscFunctionReturn(0);
 }
 
 unsigned SolverRecordersCudaNeed(const Solver *s, bool last)
 {
   unsigned need = 0;
-  if (s->sections.on && (last || s->t >= s->sections.next * (1 - 1e-9))) need |= CUDA_NEED_SECTIONS;
-  if (s->regions.on && (last || s->t >= s->regions.next * (1 - 1e-9))) need |= CUDA_NEED_REGIONS;
-  if (last || FragmentRecorderDue(s)) need |= CUDA_NEED_FIELDS;
+  for (const Recorder &r : List())
+    if (r.needs && r.on(*s) && (last || r.due(*s))) need |= r.needs;
   return need;
 }
 

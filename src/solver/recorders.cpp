@@ -27,7 +27,6 @@ double SolverKineticEnergy(const Solver *s, double parts[3])
 
 // Column names (with units) of history.csv, in the order of SolverHistoryRow;
 // a tie or pull-out specimen appends its own (SpecimenColumns).
-std::vector<std::string> SolverHistoryColumns(const Solver *s);
 std::vector<std::string> SolverHistoryColumns(const Solver *s)
 {
   std::vector<std::string> c = {"time_s",         "impact_force_N",     "impactor_disp_m",    "impactor_vel_mps", "midspan_disp_m",

@@ -12,8 +12,6 @@
 #include "io/output_dir.hpp"
 #include "solver/solver.hpp"
 
-std::vector<std::string> SolverHistoryColumns(const Solver *s);
-
 namespace
 {
 volatile sig_atomic_t caught_signal = 0;
@@ -176,16 +174,6 @@ std::string ErrorText(PetscErrorCode ierr)
   return specific && specific[0] ? specific : (text ? text : "unknown error");
 }
 
-// Collective: a failed write of the history, regions or fragments stops the run.
-PetscErrorCode OutputCheck(Solver *s)
-{
-  PetscFunctionBeginUser;
-  PetscCall(HistoryCheck(&s->history));
-  PetscCall(HistoryCheck(&s->regions.out));
-  PetscCall(HistoryCheck(&s->fragments.out));
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode SolverRun(Solver *s)
 {
   Model *m = s->model;
@@ -234,8 +222,7 @@ PetscErrorCode SolverRun(Solver *s)
   } while (0)
   if (s->set.restart[0]) {
     PetscCall(SolverCheckpointRead(s, s->set.restart)); // a checkpoint that cannot be read leaves the folder as it was
-    RUN_TRY(HistoryOpen(&s->history, std::string(c->output_dir) + "/history.csv", SolverHistoryColumns(s), s->t));
-    RUN_TRY(SolverRecordersOpen(s, s->t));
+    RUN_TRY(SolverRecordersOpen(s, s->t)); // history.csv and every recorder's files
     RUN_TRY(WriteRunJson(s, "running", ""));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "rcimpact: restarted from %s at step %lld, t = %g s\n", s->set.restart, s->step, s->t));
   } else {
@@ -245,12 +232,10 @@ PetscErrorCode SolverRun(Solver *s)
     // MPI: the particles' part summed over ranks, the replicated bodies' once
     PetscCall(ParSum(s->mpi, &ke[0], 1));
     s->e.kinetic0 = ke[0] + ke[1] + ke[2];
-    RUN_TRY(HistoryOpen(&s->history, std::string(c->output_dir) + "/history.csv", SolverHistoryColumns(s), -1));
     RUN_TRY(SolverRecordersOpen(s, -1));
     RUN_TRY(WriteRunJson(s, "running", ""));
-    RUN_TRY(SolverRecordHistory(s));
-    RUN_TRY(SolverRecordersStep(s)); // first rows at t = 0
-    RUN_TRY(OutputCheck(s));
+    RUN_TRY(SolverRecordersStep(s, nullptr)); // first rows at t = 0
+    RUN_TRY(SolverOutputCheck(s));
     RUN_TRY(SolverWriteFields(s));
     s->next_history = c->history_interval;
     s->next_field = c->field_interval > 0 ? c->field_interval : 2 * c->final_time;
@@ -274,9 +259,8 @@ PetscErrorCode SolverRun(Solver *s)
     const bool last = !(s->t < t_end && (s->set.max_steps == 0 || s->step < s->set.max_steps));
     if (!ierr_run && s->cuda) {
       // CUDA backend: bring back what the checks below read (this also reports a failed device step)
-      unsigned need = SolverRecordersCudaNeed(s, last);
+      unsigned need = SolverRecordersCudaNeed(s, last); // the history row, sections, regions, fragments
       if (s->step % s->set.dt_check_interval == 0) need |= CUDA_NEED_STABLE_DT;
-      if (s->t >= s->next_history * (1 - 1e-9) || last) need |= CUDA_NEED_HISTORY;
       if (s->t >= s->next_field * (1 - 1e-9) || s->t >= s->next_checkpoint * (1 - 1e-9) || last) need |= CUDA_NEED_FIELDS;
       if (need) ierr_run = CudaBackendDownload(s, need);
     }
@@ -302,24 +286,20 @@ PetscErrorCode SolverRun(Solver *s)
         break;
       }
     }
-    if (s->t >= s->next_history * (1 - 1e-9)) {
+    {
+      // the recorders due now, in the list's order (history, sections,
+      // regional energy, fragments at -fragment_times); one may stop the run
+      // (the energy check after a history row)
+      std::string stop;
       PetscCall(PetscLogEventBegin(s->ev_records, 0, 0, 0, 0));
-      RUN_TRY(SolverRecordHistory(s));
-      RUN_TRY(OutputCheck(s)); // a failed write (a full disk) stops the run here
+      RUN_TRY(SolverRecordersStep(s, &stop));
       PetscCall(PetscLogEventEnd(s->ev_records, 0, 0, 0, 0));
-      s->next_history += c->history_interval;
-      if (!(std::fabs(s->energy_error) <= s->set.energy_error_max)) {
-        char buf[256];
-        std::snprintf(buf, sizeof(buf), "step %lld, t = %.6e s: energy error %.3e exceeds -energy_error_max %g", s->step, s->t,
-                      s->energy_error, s->set.energy_error_max);
-        failure = buf;
+      if (!stop.empty()) {
+        failure = stop;
         ierr_run = PETSC_ERR_NOT_CONVERGED;
         break;
       }
     }
-    PetscCall(PetscLogEventBegin(s->ev_records, 0, 0, 0, 0));
-    RUN_TRY(SolverRecordersStep(s)); // sections, regional energy, fragments at -fragment_times
-    PetscCall(PetscLogEventEnd(s->ev_records, 0, 0, 0, 0));
     // the last frame is written after the loop, with the fragment finder's labels
     if (!last && s->t >= s->next_field * (1 - 1e-9)) {
       RUN_TRY(SolverWriteFields(s));
@@ -330,9 +310,9 @@ PetscErrorCode SolverRun(Solver *s)
       s->next_monitor += monitor_dt;
     }
     if (s->t >= s->next_checkpoint * (1 - 1e-9)) {
-      RUN_TRY(OutputCheck(s));
+      RUN_TRY(SolverOutputCheck(s));
       RUN_TRY(SolverCheckpointWrite(s));
-      RUN_TRY(OutputCheck(s)); // the flush before the checkpoint
+      RUN_TRY(SolverOutputCheck(s)); // the flush before the checkpoint
       s->next_checkpoint += s->set.checkpoint_interval;
     }
     if ((interrupted = SignalSeen(s))) break;
@@ -349,7 +329,7 @@ PetscErrorCode SolverRun(Solver *s)
       if (s->cuda) RUN_TRY(CudaBackendDownload(s, CUDA_NEED_FIELDS | CUDA_NEED_HISTORY | CUDA_NEED_SECTIONS | CUDA_NEED_REGIONS));
       RUN_TRY(SolverCheckpointWrite(s));
     } else if (s->sections.on) RUN_TRY(SectionRecorderWrite(s, false));
-    RUN_TRY(OutputCheck(s));
+    RUN_TRY(SolverOutputCheck(s));
     (void)HistoryClose(&s->history, false);
     (void)HistoryClose(&s->regions.out, false);
     (void)HistoryClose(&s->fragments.out, false);
@@ -359,12 +339,10 @@ PetscErrorCode SolverRun(Solver *s)
     RUN_TRY(WriteRunJson(s, "interrupted", buf));
     SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_USER, "%s", buf);
   }
-  if (s->last_history_t < s->t) RUN_TRY(SolverRecordHistory(s));
-  RUN_TRY(SolverRecordersFinish(s)); // last section and region rows, fragments at the end
-  RUN_TRY(OutputCheck(s));
+  RUN_TRY(SolverRecordersFinish(s)); // last history, section and region rows, fragments at the end
+  RUN_TRY(SolverOutputCheck(s));
   if (s->fields.times.empty() || s->fields.times.back() < s->t) RUN_TRY(SolverWriteFields(s));
   // every file complete and renamed into place before run.json says so
-  RUN_TRY(HistoryClose(&s->history, true));
   RUN_TRY(SolverRecordersClose(s, true));
   RUN_TRY(WriteRunJson(s, s->t >= t_end ? "completed" : "stopped at -max_steps", ""));
 #undef RUN_TRY

@@ -110,13 +110,15 @@ struct Energies {
   double external = 0;   // work of gravity
 };
 
-struct Solver {
-  Model *model = nullptr;
-  SolverSettings set{};
-  SolverOptions opt;
-  SphSettings sph{};
-  ConcreteParams concrete{};
+// The Solver is made of parts, each a struct of its own (a function that
+// needs only one part takes only that part): the state a step changes, the
+// interfaces between the concrete and the bodies, the clock, the recorders
+// (and their list, RecorderList), the parallel layer (ParComm), the backend.
 
+// The concrete particles and the Hex8 bodies as the step changes them (the
+// checkpoint's state; the DMSwarm and the bodies of the Model are brought up
+// to date from it for output and checkpoints).
+struct SolverState {
   // Concrete particles (host working arrays; SphParticles points into them).
   int np = 0;
   // One std::vector<double> per row of the particle-field table
@@ -133,20 +135,31 @@ struct Solver {
   double particle_size = 0; // m, for the concrete model's regularisation
 
   std::vector<BodyState> bodies; // same order as model->bodies
+};
+
+// The interfaces: penalty contact of each body with the concrete, the
+// bar-concrete bond.
+struct SolverInterfaces {
   std::vector<ContactInterface> contacts;
   std::vector<int> contact_body; // body index of each contact interface
   BondInterface bond;
   bool has_bond = false;
+};
 
-  // Time.
+// Time, the step and the energy ledger.
+struct SolverClock {
   // dt: the step t^n -> t^{n+1} about to be taken; dt_prev: t^{n-1} -> t^n
   // (stress increments cover it); velocities advance by their mean.
   double t = 0, dt = 0, dt_prev = 0, dt_stable = 0;
   long long step = 0;
   std::string dt_limiter; // what sets the stable step
-  Energies e;
+  Energies e;             // this rank's share (SolverEnergiesGlobal sums them)
+  double energy_error = 0;
+};
 
-  // Recorders.
+// What the recorders keep: the measured quantities of the history rows, the
+// writers, the times the next output is due.
+struct SolverRecorders {
   std::vector<int> midspan_particles; // bottom-face particles measured: the midspan window and over each support
   std::vector<int> midspan_group;     // of each: 0 midspan window, 1 over the left support, 2 over the right one
   double impact_force = 0;           // N, upward on the impactor
@@ -168,14 +181,25 @@ struct Solver {
   FragmentRecorder fragments; // DIR/fragments.csv (fragments.hpp)
   double last_history_t = -1; // time of the last history row (rows are strictly increasing in time)
   double next_history = 0, next_field = 0, next_monitor = 0, next_checkpoint = 0;
+};
+
+// The run's bookkeeping: wall clock, throughput, restarts.
+struct SolverRunInfo {
   double wall_start = 0;
   double step_loop_wall = -1; // s in the step loop of this run (-1 before it ends), for run.json
   long long particle_steps = 0;
-  double energy_error = 0;
   // Restarts (checkpoint.cpp): the times of every restart of this run, and the
   // step and particle-step counts this process started from (for run.json's throughput).
   std::vector<double> restart_times;
   long long step0 = 0, particle_steps0 = 0;
+};
+
+struct Solver : SolverState, SolverInterfaces, SolverClock, SolverRecorders, SolverRunInfo {
+  Model *model = nullptr;
+  SolverSettings set{};
+  SolverOptions opt;
+  SphSettings sph{};
+  ConcreteParams concrete{};
 
   ParComm mpi; // ranks, slab, ghosts: the parallel layer (parallel/par_comm.hpp; the solver's use of it: halo.hpp)
 
@@ -209,19 +233,45 @@ PetscErrorCode SolverStableDt(Solver *s, double *dt, std::string *limiter);
 PetscErrorCode SolverRecordHistory(Solver *s);
 PetscErrorCode SolverSyncToModel(Solver *s);
 PetscErrorCode SolverWriteFields(Solver *s);
-// Section, regional-energy and fragment recorders: options and set-up
-// (SolverCreate), their rows while the run goes, the end of the run.
+// Column names of history.csv (recorders.cpp).
+std::vector<std::string> SolverHistoryColumns(const Solver *s);
+
+// A recorder of the run (recorder_hooks.cpp holds the list, in the order the
+// run loop walks it): when it is on, when a row is due (from the clock and
+// its own next time), what the backend must bring back before it records
+// (needs: CUDA_NEED_* bits, backend/cuda_backend.hpp), and its files' life:
+// open (resume_time >= 0 at a restart, as HistoryOpen), record (the row, and
+// its next time; in the step loop stop is set, and a recorder may fill it
+// with the reason to end the run), finish (the last row at the end of the
+// run, unless there is one at this time), close (renamed into place with
+// success). Null: nothing to do.
+struct Recorder {
+  const char *name;
+  unsigned needs;
+  bool (*on)(const Solver &s);
+  bool (*due)(const Solver &s);
+  PetscErrorCode (*open)(Solver *s, double resume_time);
+  PetscErrorCode (*record)(Solver *s, std::string *stop);
+  PetscErrorCode (*finish)(Solver *s);
+  PetscErrorCode (*close)(Solver *s, bool success);
+};
+const std::vector<Recorder> &SolverRecorderList();
+// Section, regional-energy and fragment recorders: options and set-up (SolverCreate).
 PetscErrorCode SolverRecordersSetup(Solver *s);
-// Opens the CSV writers (resume_time >= 0 at a restart, as HistoryOpen).
+// Every recorder's open (a fresh run first removes what an earlier run left).
 PetscErrorCode SolverRecordersOpen(Solver *s, double resume_time);
-// Rows due at the current time (in the step loop, after the history row).
-PetscErrorCode SolverRecordersStep(Solver *s);
+// The rows due at the current time, in the list's order (stop: see Recorder;
+// null for the first rows at t = 0); stops at the first recorder that sets it.
+PetscErrorCode SolverRecordersStep(Solver *s, std::string *stop);
 // The last rows at the end of the run and the fragment finder; then, with
 // success, the files renamed into place (sections.h5 written).
 PetscErrorCode SolverRecordersFinish(Solver *s);
 PetscErrorCode SolverRecordersClose(Solver *s, bool success);
-// What the recorders need from the CUDA backend now (CUDA_NEED_* bits).
+// What the recorders need from the CUDA backend now (CUDA_NEED_* bits of the
+// recorders that are on and due, or of all that are on at the last step).
 unsigned SolverRecordersCudaNeed(const Solver *s, bool last);
+// Collective: a failed write of the history, regions or fragments stops the run.
+PetscErrorCode SolverOutputCheck(Solver *s);
 void SolverRecordersDescribeJson(const Solver *s, JsonWriter &w);
 PetscErrorCode SolverCheckpointWrite(Solver *s);
 PetscErrorCode SolverCheckpointRead(Solver *s, const char file[]);
