@@ -81,17 +81,17 @@ PetscErrorCode SolverMpiSetup(Solver *s)
   PetscFunctionReturn(0);
 }
 
-std::vector<double> &SolverField(Solver *s, int f)
+std::vector<double> &SolverField(SolverState *s, int f)
 {
   static std::vector<double> SolverState::*const member[PF_COUNT] = {
 #define RC_PF_MEMBER(m, ...) &SolverState::m,
       RC_PARTICLE_FIELDS(RC_PF_MEMBER)
 #undef RC_PF_MEMBER
   };
-  return static_cast<SolverState *>(s)->*member[f];
+  return s->*member[f];
 }
 
-std::vector<SolverParticleArray> SolverParticleArrays(Solver *s)
+std::vector<SolverParticleArray> SolverParticleArrays(SolverState *s)
 {
   std::vector<SolverParticleArray> a;
   for (int f = 0; f < PF_COUNT; ++f) a.push_back({PARTICLE_FIELDS[f].name, &SolverField(s, f), PARTICLE_FIELDS[f].comps, ParticleFieldCarried(f)});

@@ -47,6 +47,7 @@
 #include "parallel/par_comm.hpp"
 
 struct Solver;
+struct SolverState;
 struct Energies;
 
 // The solver's use of the parallel layer (parallel/par_comm.hpp, which moves
@@ -66,9 +67,9 @@ struct SolverParticleArray {
   int bs;
   bool state;
 };
-std::vector<SolverParticleArray> SolverParticleArrays(Solver *s);
+std::vector<SolverParticleArray> SolverParticleArrays(SolverState *s);
 // The solver's array of table row f (ParticleField).
-std::vector<double> &SolverField(Solver *s, int f);
+std::vector<double> &SolverField(SolverState *s, int f);
 
 // Resizes every per-particle array to np owned + n_ghost ghosts and points
 // s->P at them.
