@@ -158,6 +158,7 @@ struct DevBond {
   double *w = nullptr;
   BondHist *hist = nullptr;
   double *F = nullptr;
+  double *keep_w = nullptr; // [nb] W_a of the intact point at the last force (bond_kern.hpp)
   // particle side: bonded particles, and for each its entries (indices into nbr, w) in node order
   int *pp = nullptr, *pstart = nullptr;
   int *pentry = nullptr;

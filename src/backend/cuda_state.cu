@@ -331,6 +331,7 @@ int SetupBond(CudaDev *dev, const CudaSetup &su)
   if (BondUploadStencils(dev, b.nbr_start, b.nbr, b.w, su.np)) return 1;
   if (Upload(dev, &d.hist, b.hist, nb, "bond history")) return 1;
   if (Upload(dev, &d.F, b.F, 3 * (size_t)nb, "bond forces")) return 1;
+  if (UploadVec(dev, &d.keep_w, std::vector<double>(nb, 1.0), "bond intact weights")) return 1;
   const int nn = su.bodies[b.body].fb.nn;
   std::vector<int> bon(nn, -1);
   for (int a = 0; a < nb; ++a) {

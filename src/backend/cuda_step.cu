@@ -232,17 +232,20 @@ __global__ void __launch_bounds__(BS_C) ContactAllKernel(CudaScalars *S, const i
 
 struct BondArgs {
   BondLaw law;
+  BondParams par; // par.point: the concrete point (bond_kern.hpp)
   int nb;
   const int *node, *nbr_start, *nbr;
   const double *t, *area, *k_perp, *c_perp, *w;
   BondHist *hist;
   double *F;
+  double *keep_w;              // [nb] W_a of the intact point at the last force (1 with the fixed point)
   const double *bx, *bX0, *bv; // bar nodes
   double share;                // the node part of the work: 1, or SolverMpi::body_share with several ranks
 };
 
-// uv: with several ranks, the concrete displacement and velocity at each node
-// summed over ranks [6 nb] (null: from this rank's stencils, which are whole)
+// uv: with several ranks, the concrete-motion sums at each node summed over
+// ranks [BOND_MOTION_SIZE nb] (null: from this rank's stencils, which are
+// whole): the fixed point's u_c, v_c or the intact point's BondIntactSums
 __global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int *skip, BondArgs b, SphParticles P, const double *uv, double *red,
                                                        int off_bf, int g)
 {
@@ -251,15 +254,28 @@ __global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int
   double F[3] = {0.0, 0.0, 0.0};
   if (a < b.nb) {
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
-    double u_c[3], v_c[3];
-    if (uv)
-      for (int d = 0; d < 3; ++d) u_c[d] = uv[6 * (size_t)a + d], v_c[d] = uv[6 * (size_t)a + 3 + d];
+    double u_c[3], v_c[3], k = b.k_perp[a], c = b.c_perp[a];
+    int bonded = 1;
+    if (b.par.point == BOND_POINT_INTACT) {
+      double sm[BOND_MOTION_SIZE], W;
+      if (uv)
+        for (int q = 0; q < BOND_MOTION_SIZE; ++q) sm[q] = uv[BOND_MOTION_SIZE * (size_t)a + q];
+      else
+        BondIntactSums(nn, b.nbr + j0, b.w + j0, P.failed, P.mass, P.v, sm);
+      // S->dt_prev moved the particles to x^n (0 before the first step)
+      bonded = BondIntactPoint(b.par, sm, S->dt_prev, b.k_perp[a], b.c_perp[a], &b.hist[a], u_c, v_c, &k, &c, &W);
+      b.keep_w[a] = W;
+    } else if (uv)
+      for (int d = 0; d < 3; ++d) u_c[d] = uv[BOND_MOTION_SIZE * (size_t)a + d], v_c[d] = uv[BOND_MOTION_SIZE * (size_t)a + 3 + d];
     else
       BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
-    BondNodeForce out;
-    const int st = BondNodeForceAt(b.law, n, b.bx, b.bX0, b.bv, u_c, v_c, b.t + 3 * (size_t)a, b.area[a], b.k_perp[a], b.c_perp[a], &b.hist[a], &out);
-    for (int d = 0; d < 3; ++d) b.F[3 * (size_t)a + d] = F[d] = out.F[d];
-    if (st) CudaFlag(S, CUDA_PHASE_BOND, st, a);
+    if (bonded) {
+      BondNodeForce out;
+      const int st = BondNodeForceAt(b.law, n, b.bx, b.bX0, b.bv, u_c, v_c, b.t + 3 * (size_t)a, b.area[a], k, c, &b.hist[a], &out);
+      for (int d = 0; d < 3; ++d) F[d] = out.F[d];
+      if (st) CudaFlag(S, CUDA_PHASE_BOND, st, a);
+    }
+    for (int d = 0; d < 3; ++d) b.F[3 * (size_t)a + d] = F[d];
   }
   const double v[3] = {F[0], F[1], F[2]};
   const int off[3] = {off_bf, off_bf + g, off_bf + 2 * g};
@@ -267,7 +283,8 @@ __global__ void __launch_bounds__(BS_B) BondNodeKernel(CudaScalars *S, const int
 }
 
 __global__ void BondParticleKernel(const CudaScalars *S, const int *skip, int nbp, const int *pp, const int *pstart, const int *pentry,
-                                   int nb, const int *nbr_start, const double *w, const double *F, double *fext)
+                                   int nb, const int *nbr_start, const double *w, const double *F, int point, const double *failed,
+                                   const double *keep_w, double *fext)
 {
   if (CudaSkip(S, skip, CUDA_PHASE_BOND)) return;
   const int t = blockIdx.x * blockDim.x + threadIdx.x;
@@ -283,7 +300,7 @@ __global__ void BondParticleKernel(const CudaScalars *S, const int *skip, int nb
       if (nbr_start[mid] <= en) lo = mid;
       else hi = mid;
     }
-    const double wi = w[en];
+    const double wi = point == BOND_POINT_INTACT ? BondEntryWeight(point, w[en], failed[p], keep_w[lo]) : w[en];
     const double *Fa = F + 3 * (size_t)lo;
     f0 -= wi * Fa[0];
     f1 -= wi * Fa[1];
@@ -451,8 +468,8 @@ __global__ void __launch_bounds__(BS_B) BondWorkKernel(const CudaScalars *S, con
   double w = 0.0;
   if (a < b.nb) {
     const int n = b.node[a], j0 = b.nbr_start[a], nn = b.nbr_start[a + 1] - j0;
-    double u_c[3], v_c[3];
-    BondConcreteMotion(nn, b.nbr + j0, b.w + j0, P.x, P.x0, P.v, u_c, v_c);
+    double v_c[3];
+    BondConcreteVelocityAt(b.par.point, nn, b.nbr + j0, b.w + j0, P.failed, b.keep_w[a], P.v, v_c);
     // several ranks: v_c is this rank's part, the node term is counted once (SolverBondWorkIncrement)
     BondNodeWorkAdd(b.F + 3 * (size_t)a, b.bv + 3 * n, v_c, b.share, &w);
   }
@@ -477,15 +494,17 @@ __global__ void NodeContactSumKernel(int nn, const int *node_start, const int *n
   for (int d = 0; d < 3; ++d) cf[3 * (size_t)n + d] = f[d];
 }
 
-// Several ranks: this rank's part of the concrete displacement and velocity
-// at each bar node (SolverBondApply's partial sums), into uv[6 nb].
-__global__ void BondMotionKernel(int nb, const int *nbr_start, const int *nbr, const double *w, const double *x, const double *x0,
-                                 const double *v, double *uv)
+// Several ranks: this rank's part of the concrete-motion sums at each bar
+// node (SolverBondApply's partial sums, BondMotionAll), into uv[BOND_MOTION_SIZE nb].
+__global__ void BondMotionKernel(int nb, int point, const int *nbr_start, const int *nbr, const double *w, const double *x, const double *x0,
+                                 const double *v, const double *failed, const double *mass, double *uv)
 {
   const int a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a >= nb) return;
   const int j0 = nbr_start[a], nn = nbr_start[a + 1] - j0;
-  BondConcreteMotion(nn, nbr + j0, w + j0, x, x0, v, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3);
+  double *o = uv + BOND_MOTION_SIZE * (size_t)a;
+  if (point == BOND_POINT_INTACT) BondIntactSums(nn, nbr + j0, w + j0, failed, mass, v, o);
+  else BondConcreteMotion(nn, nbr + j0, w + j0, x, x0, v, o, o + 3);
 }
 
 struct FinArgs {
@@ -740,7 +759,8 @@ int EnqueueMidSums(CudaDev *dev)
   }
   if (dev->bond.on && dev->bond.nb) {
     const DevBond &b = dev->bond;
-    BondMotionKernel<<<Blocks(b.nb, BS_B), BS_B, 0, st>>>(b.nb, b.nbr_start, b.nbr, b.w, dev->x, dev->x0, dev->v, dev->mid + dev->mid_uv0);
+    BondMotionKernel<<<Blocks(b.nb, BS_B), BS_B, 0, st>>>(b.nb, b.par.point, b.nbr_start, b.nbr, b.w, dev->x, dev->x0, dev->v, dev->failed, dev->mass,
+                                                          dev->mid + dev->mid_uv0);
     RC_CUDA_LAUNCHED("BondMotionKernel");
   }
   return 0;
@@ -854,7 +874,8 @@ int EnqueuePhase(CudaDev *dev, StepPhase phase, const StepLaunch &L)
         RC_CUDA_LAUNCHED("BondNodeKernel");
       }
       if (p.g_bondp) {
-        BondParticleKernel<<<p.g_bondp, 128, 0, st>>>(S, skip, b.nbp, b.pp, b.pstart, b.pentry, b.nb, b.nbr_start, b.w, b.F, dev->fext);
+        BondParticleKernel<<<p.g_bondp, 128, 0, st>>>(S, skip, b.nbp, b.pp, b.pstart, b.pentry, b.nb, b.nbr_start, b.w, b.F, b.par.point,
+                                                       dev->failed, b.keep_w, dev->fext);
         RC_CUDA_LAUNCHED("BondParticleKernel");
       }
     }
@@ -946,8 +967,8 @@ int EnqueueStep(CudaDev *dev, int part)
     const DevBond &b = dev->bond;
     const DevBody &db = dev->hbodies[b.body];
     BondArgs &ba = L.ba;
-    ba.law = b.law, ba.nb = b.nb, ba.node = b.node, ba.nbr_start = b.nbr_start, ba.nbr = b.nbr;
-    ba.t = b.t, ba.area = b.area, ba.k_perp = b.k_perp, ba.c_perp = b.c_perp, ba.w = b.w, ba.hist = b.hist, ba.F = b.F;
+    ba.law = b.law, ba.par = b.par, ba.nb = b.nb, ba.node = b.node, ba.nbr_start = b.nbr_start, ba.nbr = b.nbr;
+    ba.t = b.t, ba.area = b.area, ba.k_perp = b.k_perp, ba.c_perp = b.c_perp, ba.w = b.w, ba.hist = b.hist, ba.F = b.F, ba.keep_w = b.keep_w;
     ba.bx = db.fb.x, ba.bX0 = db.fb.X0, ba.bv = db.fb.v;
     ba.share = dev->body_share;
   }

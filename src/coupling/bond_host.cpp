@@ -176,6 +176,7 @@ void BondParamsInit(BondParams *par)
 {
   std::memset(par, 0, sizeof(*par));
   par->tie = BOND_TIE_MASS;
+  par->point = BOND_POINT_FIXED;
   par->tie_scale = 0.1; // as the contact's mass form (LS-DYNA SOFSCL default)
   par->tie_k_area = 0.0;
   par->tie_damping = 0.0;
@@ -199,6 +200,7 @@ PetscErrorCode BondParamsDefault(double dt_ref, int kernel, double h, BondParams
 PetscErrorCode BondParamsSetFromOptions(MPI_Comm comm, const char prefix[], BondParams *par)
 {
   const char *const ties[] = {"mass", "area", "BondTieType", "BOND_TIE_", nullptr};
+  const char *const points[] = {"fixed", "intact", "BondPointType", "BOND_POINT_", nullptr};
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, prefix, "Bar-concrete bond: transverse tie", "Bond");
   PetscCall(PetscOptionsEnum("-bond_tie", "Tie stiffness: mass (0.5 s m*/dt^2) or area (k A_a)", "", ties, (PetscEnum)par->tie,
@@ -207,6 +209,10 @@ PetscErrorCode BondParamsSetFromOptions(MPI_Comm comm, const char prefix[], Bond
   PetscCall(PetscOptionsReal("-bond_tie_stiffness", "Tie stiffness per bond area (Pa/m, area form)", "", par->tie_k_area,
                              &par->tie_k_area, nullptr));
   PetscCall(PetscOptionsReal("-bond_tie_damping", "Tie damping, fraction of critical", "", par->tie_damping, &par->tie_damping, nullptr));
+  PetscCall(PetscOptionsEnum("-bond_concrete_point",
+                             "Concrete point of a bar node: fixed (all stencil particles) or intact (the particles not failed, displacement "
+                             "integrated from their mean velocity)",
+                             "", points, (PetscEnum)par->point, (PetscEnum *)&par->point, nullptr));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -215,6 +221,8 @@ static PetscErrorCode BondParamsCheck(const BondParams &par)
 {
   PetscFunctionBeginUser;
   PetscCheck(par.tie == BOND_TIE_MASS || par.tie == BOND_TIE_AREA, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-bond_tie must be mass or area");
+  PetscCheck(par.point == BOND_POINT_FIXED || par.point == BOND_POINT_INTACT, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "-bond_concrete_point must be fixed or intact");
   PetscCheck(par.tie != BOND_TIE_MASS || (par.tie_scale > 0.0 && par.tie_scale < 4.0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
              "-bond_tie_scale %g must be in (0, 4) (tie stability, omega dt <= sqrt(s) < 2)", par.tie_scale);
   PetscCheck(par.tie != BOND_TIE_MASS || par.dt_ref > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
@@ -234,7 +242,8 @@ PetscErrorCode BondInitNodes(BondInterface *bi, const FemBody &bar, int nb, cons
   bi->node.assign(node, node + nb);
   bi->area.assign(area, area + nb);
   bi->t.resize(3 * (size_t)nb);
-  bi->hist.assign(nb, BondHist{0.0, 0.0, 0.0, 0.0, 0.0});
+  bi->hist.assign(nb, BondHist{0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}});
+  bi->keep_w.assign(nb, 1.0);
   bi->F.assign(3 * (size_t)nb, 0.0);
   bi->k_perp.resize(nb);
   bi->c_perp.resize(nb);
@@ -362,21 +371,33 @@ PetscErrorCode BondRenumberParticles(BondInterface *bi, int n_old, const int new
   PetscFunctionReturn(0);
 }
 
-void BondApplyNode(BondInterface *bi, int a, const double u_c[3], const double v_c[3], SphParticles &P, FemBody &bar, BondResult *res)
+void BondApplyNode(BondInterface *bi, int a, const double *uv, double dts_drift, SphParticles &P, FemBody &bar, BondResult *res)
 {
   const int n = bi->node[a], j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
   const int *nbr = &bi->nbr[j0];
   const double *w = &bi->w[j0];
+  const int point = bi->par.point;
+  double u_c[3], v_c[3], k = bi->k_perp[a], c = bi->c_perp[a], W = 1.0;
   BondNodeForce out;
-  res->status |= BondNodeForceAt(bi->law, n, bar.x, bar.X0, bar.v, u_c, v_c, &bi->t[3 * (size_t)a], bi->area[a], bi->k_perp[a], bi->c_perp[a],
-                                 &bi->hist[a], &out);
+  if (point == BOND_POINT_INTACT) {
+    if (!BondIntactPoint(bi->par, uv, dts_drift, bi->k_perp[a], bi->c_perp[a], &bi->hist[a], u_c, v_c, &k, &c, &W)) {
+      bi->keep_w[a] = W; // released: a free node (no force, its history kept)
+      for (int d = 0; d < 3; ++d) bi->F[3 * (size_t)a + d] = 0.0;
+      return;
+    }
+  } else
+    for (int d = 0; d < 3; ++d) u_c[d] = uv[d], v_c[d] = uv[3 + d];
+  bi->keep_w[a] = W;
+  res->status |= BondNodeForceAt(bi->law, n, bar.x, bar.X0, bar.v, u_c, v_c, &bi->t[3 * (size_t)a], bi->area[a], k, c, &bi->hist[a], &out);
   for (int d = 0; d < 3; ++d) {
     bar.f[3 * n + d] += out.F[d];
     res->force_on_bar[d] += out.F[d];
     bi->F[3 * (size_t)a + d] = out.F[d];
   }
-  for (int i = 0; i < nn; ++i)
-    for (int d = 0; d < 3; ++d) P.fext[3 * (size_t)nbr[i] + d] -= w[i] * out.F[d];
+  for (int i = 0; i < nn; ++i) {
+    const double wi = point == BOND_POINT_INTACT ? BondEntryWeight(point, w[i], P.failed[nbr[i]], W) : w[i];
+    for (int d = 0; d < 3; ++d) P.fext[3 * (size_t)nbr[i] + d] -= wi * out.F[d];
+  }
   res->power += out.power;
   res->e_tie += out.e_tie;
   res->work_axial += bi->area[a] * bi->hist[a].work;
@@ -406,43 +427,45 @@ void ConcreteMotion(int nnb, const int *nbr, const double *w, const double *pu, 
   }
 }
 
-// v_c of BondConcreteMotion alone (the work increment needs no u_c).
-void ConcreteVelocity(int nnb, const int *nbr, const double *w, const double *pv, double v_c[3])
-{
-  for (int d = 0; d < 3; ++d) v_c[d] = 0.0;
-  for (int i = 0; i < nnb; ++i) {
-    const int j = nbr[i];
-    for (int d = 0; d < 3; ++d) v_c[d] += w[i] * pv[3 * j + d];
-  }
-}
 } // namespace
 
-PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res)
+void BondConcreteVelocity(const BondInterface &bi, int a, const SphParticles &P, double v_c[3])
+{
+  const int j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
+  BondConcreteVelocityAt(bi.par.point, nn, &bi.nbr[j0], &bi.w[j0], P.failed, bi.keep_w[a], P.v, v_c);
+}
+
+PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res, double dts_drift)
 {
   PetscFunctionBeginUser;
   std::memset(res, 0, sizeof(*res));
-  ParticleDisplacements(P, bi->u_work);
+  const bool intact = bi->par.point == BOND_POINT_INTACT;
+  if (!intact) ParticleDisplacements(P, bi->u_work);
   for (int a = 0; a < bi->nb; ++a) {
     const int j0 = bi->nbr_start[a], nn = bi->nbr_start[a + 1] - j0;
-    double u_c[3], v_c[3];
-    ConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], bi->u_work.data(), P.v, u_c, v_c);
-    BondApplyNode(bi, a, u_c, v_c, P, bar, res);
+    double uv[BOND_MOTION_SIZE];
+    if (intact) BondIntactSums(nn, &bi->nbr[j0], &bi->w[j0], P.failed, P.mass, P.v, uv);
+    else ConcreteMotion(nn, &bi->nbr[j0], &bi->w[j0], bi->u_work.data(), P.v, uv, uv + 3);
+    BondApplyNode(bi, a, uv, dts_drift, P, bar, res);
   }
   PetscFunctionReturn(0);
 }
 
 void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv)
 {
+  const bool intact = bi.par.point == BOND_POINT_INTACT;
   for (int a = 0; a < bi.nb; ++a) {
     const int j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
-    BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], P.x, P.x0, P.v, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3);
+    double *o = uv + BOND_MOTION_SIZE * (size_t)a;
+    if (intact) BondIntactSums(nn, &bi.nbr[j0], &bi.w[j0], P.failed, P.mass, P.v, o);
+    else BondConcreteMotion(nn, &bi.nbr[j0], &bi.w[j0], P.x, P.x0, P.v, o, o + 3);
   }
 }
 
-void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res)
+void BondApplyMotion(BondInterface *bi, const double *uv, double dts_drift, SphParticles &P, FemBody &bar, BondResult *res)
 {
   std::memset(res, 0, sizeof(*res));
-  for (int a = 0; a < bi->nb; ++a) BondApplyNode(bi, a, uv + 6 * (size_t)a, uv + 6 * (size_t)a + 3, P, bar, res);
+  for (int a = 0; a < bi->nb; ++a) BondApplyNode(bi, a, uv + BOND_MOTION_SIZE * (size_t)a, dts_drift, P, bar, res);
 }
 
 PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P, const FemBody &bar, double dt, double *dW)
@@ -450,10 +473,9 @@ PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P,
   PetscFunctionBeginUser;
   double wsum = 0.0;
   for (int a = 0; a < bi.nb; ++a) {
-    const int n = bi.node[a], j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
     double v_c[3];
-    ConcreteVelocity(nn, &bi.nbr[j0], &bi.w[j0], P.v, v_c);
-    BondNodeWorkAdd(&bi.F[3 * (size_t)a], bar.v + 3 * n, v_c, 1.0, &wsum);
+    BondConcreteVelocity(bi, a, P, v_c);
+    BondNodeWorkAdd(&bi.F[3 * (size_t)a], bar.v + 3 * bi.node[a], v_c, 1.0, &wsum);
   }
   *dW = wsum * dt;
   PetscFunctionReturn(0);

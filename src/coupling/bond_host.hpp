@@ -89,21 +89,28 @@ struct BondInterface {
   std::vector<int> nbr;       // particle indices
   std::vector<double> w;      // Shepard weights (sum 1 per node)
   std::vector<BondHist> hist; // [nb]
+  std::vector<double> keep_w; // [nb] W_a of the intact point at the last BondApply (1 with the fixed point)
   std::vector<double> F;      // [3 nb] force on each node at the last BondApply, N
   std::vector<double> u_work; // [3 n_total] scratch of BondApply: particle displacements x - x0
   // The solver's step (bond_dist.cpp): the concrete motion at every node
   // (u_c, v_c; this rank's partial sums) that the work increment of a step
   // forms from the new x and v, which the bond forces of the next step need
-  // again; valid while motion_step is the coming step (-1: none).
-  std::vector<double> motion;   // [6 nb]
+  // again; valid while motion_step is the coming step (-1: none; always with
+  // the intact point, whose sums need the failure flags of the coming step).
+  std::vector<double> motion;   // [BOND_MOTION_SIZE nb]
   long long motion_step = -1;
   bool motion_summed = false;   // MPI: motion is already summed over ranks (sent with the body forces)
 };
 
-// u_c, v_c (BondConcreteMotion's sums, in its order) of every node into uv[6 nb].
+// The concrete-motion sums of every node into uv[BOND_MOTION_SIZE nb]: the
+// fixed point's u_c, v_c (BondConcreteMotion's sums, in its order), the
+// intact point's BondIntactSums.
 void BondMotionAll(const BondInterface &bi, const SphParticles &P, double *uv);
-// BondApply with the concrete motion uv[6 nb] (BondMotionAll, summed over ranks) given.
-void BondApplyMotion(BondInterface *bi, const double *uv, SphParticles &P, FemBody &bar, BondResult *res);
+// BondApply with the concrete-motion sums uv (BondMotionAll, summed over ranks) given.
+void BondApplyMotion(BondInterface *bi, const double *uv, double dts_drift, SphParticles &P, FemBody &bar, BondResult *res);
+// The concrete velocity at node a with the weights of the last BondApply
+// (this rank's part of it with several ranks: keep_w is global).
+void BondConcreteVelocity(const BondInterface &bi, int a, const SphParticles &P, double v_c[3]);
 
 // node[nb]: bar nodes to bond; tangent[3 nb]: bar axis at each (normalised
 // here); area[nb]: perimeter share x tributary length, m^2. Neighbours are
@@ -121,13 +128,15 @@ void BondBuildStencils(BondInterface *bi, const FemBody &bar, const double *x0, 
 PetscErrorCode BondSetTangents(BondInterface *bi, const double tangent[]);
 // Particles were permuted: new_of_old[old index] = new index.
 PetscErrorCode BondRenumberParticles(BondInterface *bi, int n_old, const int new_of_old[]);
-// One bar node a, given the concrete displacement u_c and velocity v_c at it
-// (interpolated over its stencil, possibly summed over ranks): adds its bond
-// force to bar.f and the opposite, weighted, to P.fext of its stencil; updates
-// its history and accumulates res.
-void BondApplyNode(BondInterface *bi, int a, const double u_c[3], const double v_c[3], SphParticles &P, FemBody &bar, BondResult *res);
+// One bar node a, given its concrete-motion sums uv[BOND_MOTION_SIZE] (over
+// its whole stencil, summed over ranks where it is split): the fixed point's
+// u_c, v_c or the intact point's sums; dts_drift the step that moved the
+// particles to where they are (0 at the first step; the intact point only).
+// Adds its bond force to bar.f and the opposite, weighted, to P.fext of its
+// stencil; updates its history and keep_w and accumulates res.
+void BondApplyNode(BondInterface *bi, int a, const double *uv, double dts_drift, SphParticles &P, FemBody &bar, BondResult *res);
 // Adds the bond forces to bar.f and P.fext; updates the bond history.
-PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res);
+PetscErrorCode BondApply(BondInterface *bi, SphParticles &P, FemBody &bar, BondResult *res, double dts_drift = 0.0);
 // Work of the last BondApply's forces over the step just taken, with the
 // UPDATED (mid-step) velocities: dW = dt sum_a F_a . (v_a - v_c).
 PetscErrorCode BondWorkIncrement(const BondInterface &bi, const SphParticles &P, const FemBody &bar, double dt, double *dW);

@@ -53,8 +53,9 @@ struct BondHist {
   double s_max_neg; // largest negative slip reached, m (<= 0)
   double tau;       // bond stress at the last update, Pa (output)
   double work;      // axial bond work per unit area, J/m^2 (sum of tau ds, trapezoidal)
+  double uc[3];     // displacement of the intact concrete point, m (-bond_concrete_point intact; bond_kern.hpp)
 };
-enum { BOND_HIST_SIZE = 5 };
+enum { BOND_HIST_SIZE = 8 };
 static_assert(sizeof(BondHist) == BOND_HIST_SIZE * sizeof(double), "BondHist is checkpointed as BOND_HIST_SIZE doubles");
 
 // Monotonic envelope at |s|.

@@ -89,7 +89,8 @@ PetscErrorCode SolverBondRestencil(Solver *s)
 // increment at the end of a step (x, v are then those of the next step's
 // forces) and kept for the next SolverBondApply (bond.motion), or here when
 // that did not run (first step, restart, particles changed). The same sums
-// either way, to the bit.
+// either way, to the bit. The intact point's sums are formed here, every
+// step: they need the failure flags of this step's stress update.
 PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
 {
   BondInterface *bi = &s->bond;
@@ -99,8 +100,8 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   const int nb = bi->nb;
   std::vector<double> &uv = bi->motion;
   bool summed = bi->motion_summed; // MPI: summed with the body forces (SolverReduceBodyForces)
-  if (bi->motion_step != s->step || uv.size() != 6 * (size_t)nb) {
-    uv.resize(6 * (size_t)nb);
+  if (bi->motion_step != s->step || uv.size() != BOND_MOTION_SIZE * (size_t)nb) {
+    uv.resize(BOND_MOTION_SIZE * (size_t)nb);
     BondMotionAll(*bi, P, uv.data()); // MPI: partial sums over this rank's stencil entries
     summed = false;
   }
@@ -112,7 +113,8 @@ PetscErrorCode SolverBondApply(Solver *s, BondResult *res)
   }
   // MPI: the node forces are the same on every rank (bar.f is already summed
   // over ranks: SolverReduceBodyForces ran before); particles get theirs here.
-  BondApplyMotion(bi, uv.data(), P, bar, res);
+  // dt_prev moved the particles to x^n (0 before the first step).
+  BondApplyMotion(bi, uv.data(), s->dt_prev, P, bar, res);
   PetscFunctionReturn(0);
 }
 
@@ -123,12 +125,21 @@ PetscErrorCode SolverBondWorkIncrement(Solver *s, double dt, double *dW)
   PetscFunctionBeginUser;
   // dt sum_a F_a . (v_a - sum_j w_aj v_j); MPI: the node part once (rank 0),
   // the particle part over each rank's own stencil entries.
-  bi.motion.resize(6 * (size_t)bi.nb);
-  BondMotionAll(bi, s->P, bi.motion.data());
-  bi.motion_step = s->step + 1, bi.motion_summed = false; // for the next step's SolverBondApply
   const double share = s->mpi.size > 1 ? s->mpi.body_share : 1.0;
   double wsum = 0.0;
-  for (int a = 0; a < bi.nb; ++a) BondNodeWorkAdd(&bi.F[3 * (size_t)a], bar.v + 3 * bi.node[a], &bi.motion[6 * (size_t)a + 3], share, &wsum);
+  if (bi.par.point == BOND_POINT_INTACT) {
+    for (int a = 0; a < bi.nb; ++a) {
+      double v_c[3];
+      BondConcreteVelocity(bi, a, s->P, v_c);
+      BondNodeWorkAdd(&bi.F[3 * (size_t)a], bar.v + 3 * bi.node[a], v_c, share, &wsum);
+    }
+  } else {
+    bi.motion.resize(BOND_MOTION_SIZE * (size_t)bi.nb);
+    BondMotionAll(bi, s->P, bi.motion.data());
+    bi.motion_step = s->step + 1, bi.motion_summed = false; // for the next step's SolverBondApply
+    for (int a = 0; a < bi.nb; ++a)
+      BondNodeWorkAdd(&bi.F[3 * (size_t)a], bar.v + 3 * bi.node[a], &bi.motion[BOND_MOTION_SIZE * (size_t)a + 3], share, &wsum);
+  }
   *dW = wsum * dt;
   PetscFunctionReturn(0);
 }

@@ -338,7 +338,7 @@ PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
     if (write)
       for (size_t a = 0; a < s->bond.hist.size(); ++a) {
         const BondHist &h = s->bond.hist[a];
-        const double v[BOND_HIST_SIZE] = {h.s, h.s_max_pos, h.s_max_neg, h.tau, h.work};
+        const double v[BOND_HIST_SIZE] = {h.s, h.s_max_pos, h.s_max_neg, h.tau, h.work, h.uc[0], h.uc[1], h.uc[2]};
         for (int k = 0; k < BOND_HIST_SIZE; ++k) bh[BOND_HIST_SIZE * a + k] = v[k];
       }
     PetscCall(PetscViewerHDF5PushGroup(viewer, "/bond"));
@@ -349,6 +349,7 @@ PetscErrorCode CkptAll(Solver *s, PetscViewer viewer, bool write)
         BondHist &h = s->bond.hist[a];
         const double *v = &bh[BOND_HIST_SIZE * a];
         h.s = v[0], h.s_max_pos = v[1], h.s_max_neg = v[2], h.tau = v[3], h.work = v[4];
+        for (int d = 0; d < 3; ++d) h.uc[d] = v[5 + d];
       }
   }
   PetscCall(CkptRecorders(s, viewer, write));

@@ -37,7 +37,7 @@ PetscErrorCode SolverReduceBodyForces(Solver *s)
   // increment left it for this step (bond_dist.cpp), goes in the same message:
   // one allreduce a step instead of two.
   BondInterface &bi = s->bond;
-  const bool motion = s->has_bond && bi.motion_step == s->step && bi.motion.size() == 6 * (size_t)bi.nb;
+  const bool motion = s->has_bond && bi.motion_step == s->step && bi.motion.size() == BOND_MOTION_SIZE * (size_t)bi.nb;
   if (motion) buf.insert(buf.end(), bi.motion.begin(), bi.motion.end());
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, buf.data(), (int)buf.size(), MPI_DOUBLE, MPI_SUM, m.comm));
   size_t k = 0;

@@ -16,12 +16,13 @@ const double M_P = RHO_C * SPACING * SPACING * SPACING;
 const double DT = 1e-7, KU = 200.0 * MPA / MM;
 
 struct Block {
-  std::vector<double> x, v, x0, mass, rho, fext;
+  std::vector<double> x, v, x0, mass, rho, fext, failed;
   SphParticles View()
   {
     SphParticles P{};
     P.n_owned = P.n_total = (int)mass.size();
     P.x = x.data(), P.v = v.data(), P.x0 = x0.data(), P.mass = mass.data(), P.rho = rho.data(), P.fext = fext.data();
+    P.failed = failed.data();
     return P;
   }
 };
@@ -37,6 +38,7 @@ Block MakeBlock()
         for (int d = 0; d < 3; ++d) b.x.push_back(p[d]), b.x0.push_back(p[d]), b.v.push_back(0.0), b.fext.push_back(0.0);
         b.mass.push_back(M_P);
         b.rho.push_back(RHO_C);
+        b.failed.push_back(0.0);
       }
   return b;
 }
@@ -82,10 +84,11 @@ BondLaw Law()
 // Bar 10 mm: perimeter pi phi times a 5 mm tributary length.
 const double AREA = M_PI * 10 * MM * 5 * MM;
 
-void Setup(Bar &bar, Block &blk, BondInterface *bi, const double t[3])
+void Setup(Bar &bar, Block &blk, BondInterface *bi, const double t[3], int point = BOND_POINT_FIXED)
 {
   BondParams par;
   REQUIRE(BondParamsDefault(DT, SPH_KERNEL_WENDLAND_C2, H, &par) == 0);
+  par.point = point;
   std::vector<int> node(bar.nn);
   std::vector<double> tang(3 * bar.nn), area(bar.nn, AREA);
   for (int a = 0; a < bar.nn; ++a) {
@@ -298,4 +301,150 @@ TEST_CASE("A bar node without concrete around it is refused", "[bond]")
   REQUIRE(PetscPushErrorHandler(PetscIgnoreErrorHandler, NULL) == 0);
   REQUIRE(BondSetup(Law(), par, bar.View(), 1, &node, t, &area, blk.View(), (int)blk.mass.size(), &bi) != 0);
   REQUIRE(PetscPopErrorHandler() == 0);
+}
+
+namespace {
+// Drift the block and the bar by dt with their velocities (the leapfrog's x update).
+void Drift(Block &blk, Bar &bar, double dt)
+{
+  for (size_t i = 0; i < blk.x.size(); ++i) blk.x[i] += dt * blk.v[i];
+  for (size_t i = 0; i < bar.x.size(); ++i) bar.x[i] += dt * bar.v[i];
+}
+
+double NodeForceNorm(const Bar &bar, int a) { return Vec3Norm(&bar.f[3 * (size_t)a]); }
+
+void ClearForces(Block &blk, Bar &bar)
+{
+  std::fill(blk.fext.begin(), blk.fext.end(), 0.0);
+  std::fill(bar.f.begin(), bar.f.end(), 0.0);
+}
+} // namespace
+
+TEST_CASE("The intact concrete point follows the particles and does not jump when one of them fails", "[bond]")
+{
+  const double t[3] = {1, 0, 0};
+  Block blk = MakeBlock(), blk_f = MakeBlock();
+  Bar bar = MakeBar(3), bar_f = MakeBar(3);
+  BondInterface bi, bi_f; // intact, and the fixed point for comparison
+  Setup(bar, blk, &bi, t, BOND_POINT_INTACT);
+  Setup(bar_f, blk_f, &bi_f, t, BOND_POINT_FIXED);
+  REQUIRE(bi.par.point == BOND_POINT_INTACT);
+  // A non-uniform concrete velocity field and a bar moving across it: the tie and the bond both load.
+  for (Block *b : {&blk, &blk_f})
+    for (size_t j = 0; j < b->mass.size(); ++j)
+      for (int d = 0; d < 3; ++d) b->v[3 * j + d] = 0.05 * std::sin(1.0 + 3.0 * j + d) + (d == 1 ? 0.2 : 0.0);
+  for (Bar *b : {&bar, &bar_f})
+    for (int a = 0; a < b->nn; ++a) b->v[3 * a] = 0.5, b->v[3 * a + 1] = 0.1;
+  BondResult res, res_f;
+  const int nsteps = 50;
+  for (int n = 0; n < nsteps; ++n) {
+    ClearForces(blk, bar), ClearForces(blk_f, bar_f);
+    SphParticles P = blk.View(), Pf = blk_f.View();
+    FemBody B = bar.View(), Bf = bar_f.View();
+    REQUIRE(BondApply(&bi, P, B, &res, n == 0 ? 0.0 : DT) == 0);
+    REQUIRE(BondApply(&bi_f, Pf, Bf, &res_f) == 0);
+    Drift(blk, bar, DT), Drift(blk_f, bar_f, DT);
+  }
+  // While no particle has failed, the intact point is the fixed one (x^n - x^{n-1} = dt v), to rounding.
+  double fmax = 0.0;
+  for (int a = 0; a < bar.nn; ++a) {
+    fmax = std::max(fmax, NodeForceNorm(bar_f, a));
+    for (int d = 0; d < 3; ++d) REQUIRE(bar.f[3 * a + d] == Approx(bar_f.f[3 * a + d]).epsilon(1e-9).margin(1e-9 * fmax));
+    const int j0 = bi_f.nbr_start[a], nn = bi_f.nbr_start[a + 1] - j0;
+    double u_c[3], v_c[3];
+    BondConcreteMotion(nn, &bi_f.nbr[j0], &bi_f.w[j0], blk.x.data(), blk.x0.data(), blk.v.data(), u_c, v_c);
+    // hist.uc is u_c at the last BondApply, one drift before the present positions
+    for (int d = 0; d < 3; ++d) REQUIRE(bi.hist[a].uc[d] + DT * v_c[d] == Approx(u_c[d]).epsilon(1e-10).margin(1e-16));
+  }
+  REQUIRE(fmax > 1.0);
+
+  // The particle of largest weight in node 1's stencil fails and is thrown 1 mm off (debris leaving a crack).
+  const int a = 1, j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
+  int k_max = 0;
+  for (int i = 1; i < nn; ++i)
+    if (bi.w[j0 + i] > bi.w[j0 + k_max]) k_max = i;
+  const int jf = bi.nbr[j0 + k_max];
+  const double w_f = bi.w[j0 + k_max];
+  REQUIRE(w_f > 0.03);
+  // The transverse (tie) components of the node force before (the bar axis is x).
+  const double Fp_before[2] = {bar.f[3 * a + 1], bar.f[3 * a + 2]}, Ffp_before[2] = {bar_f.f[3 * a + 1], bar_f.f[3 * a + 2]};
+  for (Block *b : {&blk, &blk_f}) b->failed[jf] = 1.0, b->x[3 * jf + 2] += 1e-3;
+  ClearForces(blk, bar), ClearForces(blk_f, bar_f);
+  {
+    SphParticles P = blk.View(), Pf = blk_f.View();
+    FemBody B = bar.View(), Bf = bar_f.View();
+    REQUIRE(BondApply(&bi, P, B, &res, DT) == 0);
+    REQUIRE(BondApply(&bi_f, Pf, Bf, &res_f) == 0);
+  }
+  // The fixed point jumps by w_f x 1 mm: its tie force jumps by k_perp w_f 1 mm.
+  const double jump_fixed = bi_f.k_perp[a] * w_f * 1e-3;
+  const double dFf = std::hypot(bar_f.f[3 * a + 1] - Ffp_before[0], bar_f.f[3 * a + 2] - Ffp_before[1]);
+  REQUIRE(dFf == Approx(jump_fixed).epsilon(0.01));
+  // The intact one moves only with the mean velocity of the others over one step: its tie force changes by far less.
+  const double dF = std::hypot(bar.f[3 * a + 1] - Fp_before[0], bar.f[3 * a + 2] - Fp_before[1]);
+  REQUIRE(dF < 1e-2 * jump_fixed);
+  // The failed particle carries none of the force; momentum is exact; W_a is the intact share.
+  REQUIRE(Vec3Norm(&blk.fext[3 * (size_t)jf]) == 0.0);
+  REQUIRE(bi.keep_w[a] == Approx(1.0 - w_f).epsilon(1e-13));
+  double sum[3] = {0, 0, 0}, fb = 0.0;
+  for (int b = 0; b < bar.nn; ++b)
+    for (int d = 0; d < 3; ++d) sum[d] += bar.f[3 * b + d], fb = std::max(fb, std::fabs(bar.f[3 * b + d]));
+  for (size_t j = 0; j < blk.mass.size(); ++j)
+    for (int d = 0; d < 3; ++d) sum[d] += blk.fext[3 * j + d];
+  REQUIRE(Vec3Norm(sum) < 1e-13 * fb);
+
+  // The work increment pairs each force with the intact point's velocity: by hand.
+  double dW = 0.0, dW_hand = 0.0;
+  REQUIRE(BondWorkIncrement(bi, blk.View(), bar.View(), DT, &dW) == 0);
+  for (int b = 0; b < bar.nn; ++b) {
+    const int q0 = bi.nbr_start[b], qn = bi.nbr_start[b + 1] - q0;
+    double W = 0.0, v_c[3] = {0, 0, 0};
+    for (int i = 0; i < qn; ++i)
+      if (blk.failed[bi.nbr[q0 + i]] == 0.0) W += bi.w[q0 + i];
+    for (int i = 0; i < qn; ++i)
+      if (blk.failed[bi.nbr[q0 + i]] == 0.0)
+        for (int d = 0; d < 3; ++d) v_c[d] += bi.w[q0 + i] / W * blk.v[3 * bi.nbr[q0 + i] + d];
+    for (int d = 0; d < 3; ++d) dW_hand += DT * bi.F[3 * b + d] * (bar.v[3 * b + d] - v_c[d]);
+  }
+  REQUIRE(dW == Approx(dW_hand).epsilon(1e-12));
+}
+
+TEST_CASE("The intact point's tie softens to its effective mass, and a node whose stencil has failed is free", "[bond]")
+{
+  const double t[3] = {1, 0, 0};
+  Block blk = MakeBlock();
+  Bar bar = MakeBar(3);
+  BondInterface bi;
+  Setup(bar, blk, &bi, t, BOND_POINT_INTACT);
+  // Node 0: its whole stencil fails.
+  for (int i = bi.nbr_start[0]; i < bi.nbr_start[1]; ++i) blk.failed[bi.nbr[i]] = 1.0;
+  // Node 1: all of its stencil fails but its particle of largest weight outside node 0's stencil.
+  const int a = 1, j0 = bi.nbr_start[a], nn = bi.nbr_start[a + 1] - j0;
+  int k_keep = -1;
+  for (int i = 0; i < nn; ++i)
+    if (blk.failed[bi.nbr[j0 + i]] == 0.0 && (k_keep < 0 || bi.w[j0 + i] > bi.w[j0 + k_keep])) k_keep = i;
+  REQUIRE(k_keep >= 0);
+  REQUIRE(bi.w[j0 + k_keep] > 1e-3); // well above the release share
+  for (int i = 0; i < nn; ++i)
+    if (i != k_keep) blk.failed[bi.nbr[j0 + i]] = 1.0;
+  // Move the bar across: a transverse tie displacement at every node.
+  for (int b = 0; b < bar.nn; ++b) bar.x[3 * b + 1] += 2e-6;
+  BondResult res;
+  SphParticles P = blk.View();
+  FemBody B = bar.View();
+  REQUIRE(BondApply(&bi, P, B, &res, DT) == 0);
+  // Node 0: released, no force, W_a 0.
+  REQUIRE(bi.keep_w[0] == 0.0);
+  REQUIRE(NodeForceNorm(bar, 0) == 0.0);
+  // Node 1: one particle of mass M_P left, the tie capped at 0.5 s M_P / dt^2 (the set-up tie was stiffer).
+  const double k_cap = 0.5 * 0.1 * M_P / (DT * DT);
+  REQUIRE(k_cap < bi.k_perp[a]);
+  REQUIRE(bar.f[3 * a + 1] == Approx(-k_cap * 2e-6).epsilon(1e-10));
+  // ... and all of its force on that particle, which gets its share w / W_a of node 2's as well.
+  const int jl = bi.nbr[j0 + k_keep];
+  double expect[3] = {-bar.f[3 * a], -bar.f[3 * a + 1], -bar.f[3 * a + 2]};
+  for (int i = bi.nbr_start[2]; i < bi.nbr_start[3]; ++i)
+    if (bi.nbr[i] == jl)
+      for (int d = 0; d < 3; ++d) expect[d] -= bi.w[i] / bi.keep_w[2] * bar.f[6 + d];
+  for (int d = 0; d < 3; ++d) REQUIRE(blk.fext[3 * (size_t)jl + d] == Approx(expect[d]).epsilon(1e-12).margin(1e-20));
 }
