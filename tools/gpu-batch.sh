@@ -9,11 +9,13 @@
 # .part files, which are packed too.
 #   bash tools/gpu-batch.sh        (on the device, from the repository root; $OUT set by the tool)
 #   GPU_BATCH_SHORT=1 bash tools/gpu-batch.sh   (about 3.5 min: parity, I2-N at 10 mm and 5 mm only)
-# Session 7: the parity test of this tree (and, when the bundle has it, the
-# test_cuda_parity_prev of an earlier tree, to tell which change broke parity)
-# runs beside the runs, under MPS; the runs are the session-6 model at 10 mm
-# (I1/I2/I3: as shipped, crack band 2.6, mass-form contact) and I2-N at 7.5
-# and 5 mm (as shipped, mass-form contact) for the F1 convergence.
+# Session 8: the parity tests (this tree's and, when bundled, the
+# test_cuda_parity_prev of 51c8cd3, before the issue-17 refactors) beside the
+# runs, under MPS: 10 mm I1/I2/I3 to 60 ms (the Tp window) as shipped, with
+# the intact bond point (-bond_concrete_point intact) and with it and the
+# crack band of 2h (2.6 spacings); I2-N at 7.5 and 5 mm to 20 ms as shipped
+# and with the intact point (the F1 convergence, and the 5 mm beam that the
+# band 2h broke through the bond).
 set -u
 cd "$(dirname "$0")/.."
 : "${OUT:?OUT must name the folder whose files come back}"
@@ -29,16 +31,16 @@ if [ -x .bundle/rcimpact-runtime/bin/test_cuda_parity_prev ]; then
     echo "parity rc $?" >> "$OUT/parity_prev.log" &
 fi
 if [ -n "${GPU_BATCH_SHORT:-}" ]; then
-  # little device time left: I2-N only, 10 mm to 20 ms (both contact forms) and 5 mm to 6 ms (F1)
-  timeout 200 tools/run-variants.sh -b cuda -s 0.01 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/ab10 new= mass='-contact_stiffness mass' \
+  # little device time left: I2-N only, 10 mm to 20 ms (as shipped, intact bond point) and 5 mm to 6 ms (F1)
+  timeout 200 tools/run-variants.sh -b cuda -s 0.01 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/ab10 new= intact='-bond_concrete_point intact' \
     > "$OUT/ab10.txt" 2>&1 &
   timeout 200 tools/run-variants.sh -b cuda -s 0.005 -t 0.006 -j 1 -r "$R rcimpact" -c I2-N runs/r5 new= > "$OUT/r5.txt" 2>&1 &
 else
-  timeout 470 tools/run-variants.sh -b cuda -s 0.01 -t 0.025 -j 9 -r "$R rcimpact" runs/ab10 new= band26='-sph_crack_band 2.6' \
-    mass='-contact_stiffness mass' > "$OUT/ab10.txt" 2>&1 &
-  timeout 470 tools/run-variants.sh -b cuda -s 0.0075 -t 0.012 -j 2 -r "$R rcimpact" -c I2-N runs/r75 new= mass='-contact_stiffness mass' \
+  timeout 470 tools/run-variants.sh -b cuda -s 0.01 -t 0.06 -j 9 -r "$R rcimpact" runs/ab10 new= intact='-bond_concrete_point intact' \
+    band26i='-bond_concrete_point intact -sph_crack_band 2.6' > "$OUT/ab10.txt" 2>&1 &
+  timeout 470 tools/run-variants.sh -b cuda -s 0.0075 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r75 new= intact='-bond_concrete_point intact' \
     > "$OUT/r75.txt" 2>&1 &
-  timeout 470 tools/run-variants.sh -b cuda -s 0.005 -t 0.012 -j 2 -r "$R rcimpact" -c I2-N runs/r5 new= mass='-contact_stiffness mass' \
+  timeout 470 tools/run-variants.sh -b cuda -s 0.005 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r5 new= intact='-bond_concrete_point intact' \
     > "$OUT/r5.txt" 2>&1 &
 fi
 wait
