@@ -42,7 +42,8 @@ enum {
   COL_STEEL_WORK = COL_CONCRETE_D + ENERGY_NCLASS * ENERGY_NZONE,
   COL_STEEL_STORED,
   COL_STEEL_PLASTIC,
-  COL_BOND_SLIP,
+  COL_STEEL_PLASTIC_Z, // ENERGY_NZONE: the steel's plastic work by zone of the element's reference centre
+  COL_BOND_SLIP = COL_STEEL_PLASTIC_Z + ENERGY_NZONE,
   COL_BOND_TIE,
   COL_CONTACT,
   COL_AV,
@@ -57,9 +58,9 @@ std::vector<std::string> EnergyBudgetColumns()
   std::vector<std::string> c = {"time_s", "concrete_work_J", "concrete_stored_J"};
   for (int k = 0; k < ENERGY_NCLASS; ++k)
     for (int z = 0; z < ENERGY_NZONE; ++z) c.push_back(std::string("concrete_") + CLASS_NAMES[k] + "_" + ZONE_NAMES[z] + "_J");
-  for (const char *n : {"steel_work_J", "steel_stored_J", "steel_plastic_J", "bond_slip_J", "bond_tie_J", "contact_J", "av_J", "as_J",
-                        "hourglass_J"})
-    c.push_back(n);
+  for (const char *n : {"steel_work_J", "steel_stored_J", "steel_plastic_J"}) c.push_back(n);
+  for (int z = 0; z < ENERGY_NZONE; ++z) c.push_back(std::string("steel_plastic_") + ZONE_NAMES[z] + "_J");
+  for (const char *n : {"bond_slip_J", "bond_tie_J", "contact_J", "av_J", "as_J", "hourglass_J"}) c.push_back(n);
   return c;
 }
 
@@ -112,11 +113,16 @@ PetscErrorCode EnergyBudgetRecord(Solver *s)
     const FemMaterial &mat = cage.body->mat;
     const ElasticParams &el = mat.id == FEM_MATERIAL_J2 ? mat.j2.elastic : mat.elastic;
     // MPI: each cell on the rank that steps it (its stress and work are current there)
+    const FemBody &fb = cage.fb;
     for (int e = cage.own_begin; e < cage.own_end; ++e) {
       const double W = cage.work_total[e] + cage.work[e];
       v[COL_STEEL_WORK] += W;
       // the cell's current volume is within a strain of vol0: the stored energy is a small share
-      v[COL_STEEL_STORED] += EnergyElasticStored(&cage.stress[6 * (size_t)e], el.E, el.nu, cage.vol0[e]);
+      const double psi = EnergyElasticStored(&cage.stress[6 * (size_t)e], el.E, el.nu, cage.vol0[e]);
+      v[COL_STEEL_STORED] += psi;
+      double xc = 0.0; // reference centre's x
+      for (int k = 0; k < 8; ++k) xc += 0.125 * fb.X0[3 * (size_t)fb.conn[8 * (size_t)e + k]];
+      v[COL_STEEL_PLASTIC_Z + EnergyParticleZone(xc, c.x_impact, c.x_left_support, c.x_right_support, c.beam_height)] += W - psi;
     }
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, v, COL_COUNT, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
@@ -155,7 +161,8 @@ void EnergyBudgetDescribeJson(const Solver *s, JsonWriter &w)
     const std::vector<std::string> cols = EnergyBudgetColumns();
     for (size_t k = 0; k < cols.size() && k < b.row.size(); ++k) w.Number(cols[k].c_str(), b.row[k]);
     w.Number("damage_min", ENERGY_DAMAGE_MIN);
-    w.String("zones", "impact: |x0 - x_i| <= beam height; supports: within a beam height of a support axis; span: the rest");
+    w.String("zones", "impact: |x0 - x_i| <= beam height; supports: within a beam height of a support axis; span: the rest (particles by "
+                      "x0, steel elements by the x of their reference centre)");
   }
   w.EndObject();
 }
