@@ -46,4 +46,14 @@ struct FemBody {
   // (solver/region_energy.hpp): each force evaluation adds dt times the
   // cell's stress power, J. Null = off.
   double *work = nullptr;
+  // Selective mass scaling (fem_mass_scaling.hpp; null = none): the physical
+  // lumped masses [nn], which carry the body's weight and size the mass-form
+  // penalties, while `mass` above is the inertial (scaled) mass; and each
+  // element's density factor [ne] (>= 1), which the stable step uses.
+  const double *mass_phys = nullptr;
+  const double *rho_scale = nullptr;
 };
+
+// A node's physical mass: its weight (gravity) and the mass-form tie (the
+// inertial mass is body.mass, larger where elements are mass scaled).
+inline double FemNodePhysicalMass(const FemBody &body, int n) { return body.mass_phys ? body.mass_phys[n] : body.mass[n]; }

@@ -48,7 +48,8 @@ double FemStableDt(const FemBody &body, int *critical_element)
         xe[3 * I + d] = body.x[3 * c[I] + d];
         x0e[3 * I + d] = body.X0[3 * c[I] + d];
       }
-    const double dt = Hex8StableDt(body.mat, xe, Hex8MinRowSumMass(x0e, rho));
+    // a mass-scaled element (fem_mass_scaling.hpp) with its scaled density
+    const double dt = Hex8StableDt(body.mat, xe, Hex8MinRowSumMass(x0e, body.rho_scale ? rho * body.rho_scale[e] : rho));
     if (dt < dt_min) dt_min = dt, crit = e;
   }
   if (critical_element) *critical_element = crit;

@@ -28,5 +28,6 @@ int FemInternalForceRange(FemBody &body, int e_begin, int e_end, double dt, doub
 // (Hex8StableDt: 2/omega_max from an element eigenvalue bound, exact for a
 // free cube; about 0.73 x smallest edge / P-wave speed for steel, nu = 0.3),
 // no safety factor; *critical_element (may be null) gets its index. The
-// element masses come from body.X0 and the material density.
+// element masses come from body.X0 and the material density (times
+// body.rho_scale[e] where the body is mass scaled).
 double FemStableDt(const FemBody &body, int *critical_element = nullptr);
