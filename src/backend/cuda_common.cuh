@@ -231,6 +231,7 @@ struct CudaDev {
   std::vector<DevBody> hbodies; // host copy of the device array
   DevBody *bodies = nullptr;
   double *bx = nullptr, *bv = nullptr, *bf = nullptr, *bmass = nullptr, *bX0 = nullptr;
+  double *bmass_phys = nullptr; // [nn_total] physical node masses (the weight): bmass is the inertial one, larger under mass scaling
   int *bfixed = nullptr, *bconn = nullptr;
   double *bstress = nullptr, *beps = nullptr, *bhg = nullptr, *bvol0 = nullptr, *bfe = nullptr;
   double *bwork = nullptr; // [ne_total] cell stress work (regional energy recorder), where a body has it

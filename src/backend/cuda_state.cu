@@ -158,7 +158,7 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
 {
   dev->nbody = (int)su.bodies.size();
   if (dev->nbody > CUDA_MAX_BODIES) return CudaDevFailMsg(dev, "CUDA backend: %d bodies, at most %d supported", dev->nbody, CUDA_MAX_BODIES);
-  std::vector<double> X0, x, v, mass, stress, eps, hg, vol0, work;
+  std::vector<double> X0, x, v, mass, mass_phys, stress, eps, hg, vol0, work;
   bool any_work = false;
   std::vector<int> fixed, conn, node_body;
   dev->hbodies.resize(dev->nbody);
@@ -173,6 +173,8 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
     x.insert(x.end(), fb.x, fb.x + 3 * fb.nn);
     v.insert(v.end(), fb.v, fb.v + 3 * fb.nn);
     mass.insert(mass.end(), fb.mass, fb.mass + fb.nn);
+    const double *mp = fb.mass_phys ? fb.mass_phys : fb.mass; // the weight (FemNodePhysicalMass)
+    mass_phys.insert(mass_phys.end(), mp, mp + fb.nn);
     fixed.insert(fixed.end(), fb.fixed, fb.fixed + fb.nn);
     conn.insert(conn.end(), fb.conn, fb.conn + 8 * fb.ne);
     stress.insert(stress.end(), fb.stress, fb.stress + 6 * fb.ne);
@@ -192,6 +194,7 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
   if (UploadVec(dev, &dev->bv, v, "body velocities")) return 1;
   if (Upload<double>(dev, &dev->bf, nullptr, 3 * (size_t)nn, "body node forces")) return 1;
   if (UploadVec(dev, &dev->bmass, mass, "body node masses")) return 1;
+  if (UploadVec(dev, &dev->bmass_phys, mass_phys, "body node physical masses")) return 1;
   if (UploadVec(dev, &dev->bfixed, fixed, "body fixities")) return 1;
   if (UploadVec(dev, &dev->bconn, conn, "body connectivity")) return 1;
   if (UploadVec(dev, &dev->bstress, stress, "body stresses")) return 1;
@@ -237,6 +240,8 @@ int SetupBodies(CudaDev *dev, const CudaSetup &su)
     db.fb.v = dev->bv + 3 * (size_t)db.node_off;
     db.fb.f = dev->bf + 3 * (size_t)db.node_off;
     db.fb.mass = dev->bmass + db.node_off;
+    db.fb.mass_phys = dev->bmass_phys + db.node_off;
+    db.fb.rho_scale = nullptr; // the host's stable step only
     db.fb.fixed = dev->bfixed + db.node_off;
     db.fb.stress = dev->bstress + 6 * (size_t)db.elem_off;
     db.fb.eps_p = dev->beps + db.elem_off;

@@ -370,8 +370,8 @@ __global__ void __launch_bounds__(BS_NODE) NodeKernel(CudaScalars *S, const int 
   const double dt = S->dt, dtv = S->dtv, g = na.g;
   double wg = 0.0, d2 = 0.0, v2 = 0.0;
   if (n < B.nn) {
-    const double m = B.mass[n];
-    double f[3] = {0.0, 0.0, -m * g};
+    const double m = B.mass[n], mw = B.mass_phys[n]; // inertial and physical (weight) masses: equal unless mass scaled
+    double f[3] = {0.0, 0.0, -mw * g};
     if (db.contact >= 0) {
       const NodeContact &c = na.c[db.contact];
       if (c.cf)
@@ -398,7 +398,7 @@ __global__ void __launch_bounds__(BS_NODE) NodeKernel(CudaScalars *S, const int 
     const double im = 1.0 / m;
     for (int d = 0; d < 3; ++d) B.f[3 * (size_t)n + d] = f[d];
     const bool ok = FemNodeLeapfrog(f, B.fixed[n], im, dt, dtv, x, v);
-    wg = -(m * g * dt * v[2]); // times body_share in the finalize kernel
+    wg = -(mw * g * dt * v[2]); // times body_share in the finalize kernel
     if (!ok) CudaFlag(S, CUDA_PHASE_NODE_NAN0 + b, RC_STATUS_NAN, n);
     if (db.contact >= 0) {
       const double *xb = na.c[db.contact].xn_build + 3 * (size_t)n;

@@ -32,7 +32,12 @@ struct Body {
   DM plex = nullptr;
   FemMaterial mat{};
   std::vector<int> fixed;       // [nn] FEM_FIX_* bits
-  std::vector<double> mass;     // [nn] lumped mass, kg
+  std::vector<double> mass;     // [nn] lumped mass, kg (physical: the solver's inertial copy adds any mass scaling)
+  // Mass scaling (fem/fem_mass_scaling.hpp, set when the run starts): each
+  // cell's density factor (empty: none), the cells scaled and the mass added, kg.
+  std::vector<double> rho_scale;
+  int scaled_cells = 0;
+  double added_mass = 0;
   std::vector<double> vol0;     // [ne] reference volume, m^3
   std::vector<double> cell_x0;  // [3 ne] reference centroid, m
   std::vector<int> cell_side;   // [ne] -1 left of the impact point, +1 right

@@ -110,6 +110,7 @@ PetscErrorCode WriteRunJson(Solver *s, const char *status, const std::string &me
     w.EndObject();
   }
   w.EndArray();
+  SolverMassScalingJson(s, w); // "mass_scaling": the target and the mass added per body
   PetscCall(CudaBackendDescribeJson(s, w)); // CUDA backend: device, memory, rebuilds (nothing on the host backend)
   w.Integer("mpi_ranks", s->mpi.size);
   SolverRecordersDescribeJson(s, w); // "sections", "regions", "fragments"
@@ -203,6 +204,7 @@ PetscErrorCode SolverRun(Solver *s)
   s->contacts.clear();
   s->has_bond = false;
   PetscCall(SolverStableDt(s, &s->dt_stable, &s->dt_limiter));
+  PetscCall(SolverMassScalingApply(s)); // -fem_mass_scaling_*: the cage's small elements, then the step again (mass_scaling.hpp)
   s->dt = s->set.dt_fixed > 0 ? s->set.dt_fixed : s->dt_stable;
   PetscCheck(s->dt <= s->dt_stable * (1 + 1e-12), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
              "-dt %g s exceeds the stable limit %g s (set by %s; safety factors -cfl %g, -sph_cfl %g)", s->set.dt_fixed, s->dt_stable,

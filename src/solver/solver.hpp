@@ -21,11 +21,13 @@
 #include "backend/cuda_backend.hpp"
 #include "coupling/bond_host.hpp"
 #include "coupling/contact_host.hpp"
+#include "fem/fem_mass_scaling.hpp"
 #include "io/field_writer.hpp"
 #include "io/history_writer.hpp"
 #include "model/model.hpp"
 #include "solver/fragments.hpp"
 #include "solver/halo.hpp"
+#include "solver/mass_scaling.hpp"
 #include "solver/energy_budget.hpp"
 #include "solver/region_energy.hpp"
 #include "solver/section_recorder.hpp"
@@ -61,6 +63,7 @@ struct SolverSettings {
 // when the interfaces are created (SolverCreateInterfaces).
 struct SolverOptions {
   double hg_coef = 0.1;       // -fem_hourglass (fem/fem_options.hpp)
+  FemMassScalingOptions mass_scaling; // -fem_mass_scaling_* (fem/fem_mass_scaling.hpp)
   ContactParams contact[4]{}; // by BodyKind: -contact_*, then the body's prefix (-impactor_contact_*, ...); the cage's unused
   BondLaw bond_law{};         // -bond_law and its -bond_* options (read with -bond 0 too)
   BondParams bond{};          // -bond_tie*
@@ -144,6 +147,7 @@ struct Solver {
   double t = 0, dt = 0, dt_prev = 0, dt_stable = 0;
   long long step = 0;
   std::string dt_limiter; // what sets the stable step
+  SolverMassScaling mass_scaling; // what mass scaling did at the start (solver/mass_scaling.hpp)
   Energies e;
 
   // Recorders.

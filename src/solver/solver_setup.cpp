@@ -84,6 +84,7 @@ PetscErrorCode SolverOptionsFromOptions(const CaseOptions *c, PetscBool help, So
   *opt = SolverOptions();
   PetscCall(SolverSettingsFromOptions(c, set));
   PetscCall(FemHourglassFromOptions(&opt->hg_coef));
+  PetscCall(FemMassScalingFromOptions(&opt->mass_scaling));
   // Contact: the shared -contact_* options, then each kind of body's own by
   // its prefix (-impactor_contact_friction, -support_contact_friction, ...),
   // read for every kind, so that a case without hold-downs still uses its
@@ -153,6 +154,8 @@ static void PointBody(BodyState &b)
   f.X0 = const_cast<double *>(B->mesh.X.data());
   f.x = b.x.data(), f.v = b.v.data(), f.f = b.f.data(), f.mass = b.mass.data(), f.fixed = b.fixed.data();
   f.stress = b.stress.data(), f.eps_p = b.eps_p.data(), f.hg = b.hg.data(), f.vol0 = b.vol0.data();
+  f.mass_phys = B->mass.data(); // b.mass is the inertial copy (mass scaling adds to it: solver/mass_scaling.cpp)
+  f.rho_scale = B->rho_scale.empty() ? nullptr : B->rho_scale.data();
   f.mat = B->mat;
 }
 
@@ -282,7 +285,9 @@ PetscErrorCode SolverCreateInterfaces(Solver *s)
     const Body *B = cage.body;
     const BondLaw &law = s->opt.bond_law;
     BondParams bpar = s->opt.bond; // as read, sized for this run
-    BondParamsSize(s->dt, s->sph.kernel, s->sph.h, &bpar);
+    // Sized for the step the run would take without mass scaling (with the
+    // physical node masses, BondSetup): the tie is that of the unscaled run.
+    BondParamsSize(SolverMassScalingTieDt(s), s->sph.kernel, s->sph.h, &bpar);
     // The bonded nodes: those with a bond area (every node of a beam's cage;
     // a specimen's bar is unbonded outside its bonded length).
     std::vector<int> nodes;

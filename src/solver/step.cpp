@@ -102,7 +102,8 @@ PetscErrorCode PhaseContact(Solver *s, HostStep &h)
   for (BodyState &b : s->bodies) {
     for (int i = 0; i < b.fb.nn; ++i) {
       b.f[3 * i] = b.f[3 * i + 1] = 0.0;
-      b.f[3 * i + 2] = -b.mass[i] * h.g * s->mpi.body_share; // MPI: counted once in the sum over ranks
+      // the weight of the physical mass (b.mass is the inertial one, larger under mass scaling: fem_mass_scaling.hpp)
+      b.f[3 * i + 2] = -FemNodePhysicalMass(b.fb, i) * h.g * s->mpi.body_share; // MPI: counted once in the sum over ranks
     }
     b.interface_force[0] = b.interface_force[1] = b.interface_force[2] = 0.0;
   }
@@ -214,11 +215,11 @@ PetscErrorCode PhaseIntegrate(Solver *s, HostStep &h)
           b.x[3 * i + d] += dt * vn;
           wg += s->mpi.body_share * R * dt * vn;
         }
-        wg -= s->mpi.body_share * b.mass[i] * g * dt * b.v[3 * i + 2];
+        wg -= s->mpi.body_share * FemNodePhysicalMass(b.fb, i) * g * dt * b.v[3 * i + 2];
         continue;
       }
       const bool ok = FemNodeLeapfrog(&b.f[3 * i], b.fixed[i], im, dt, dtv, &b.x[3 * i], &b.v[3 * i]);
-      wg -= s->mpi.body_share * b.mass[i] * g * dt * b.v[3 * i + 2];
+      wg -= s->mpi.body_share * FemNodePhysicalMass(b.fb, i) * g * dt * b.v[3 * i + 2];
       PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_FP, "step %lld, t = %.6e s: NaN at node %d of %s", s->step, s->t, i, b.body->name.c_str());
     }
   }
