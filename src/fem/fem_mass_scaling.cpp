@@ -1,13 +1,33 @@
 #include "fem/fem_mass_scaling.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "fem/hex8_kern.hpp"
+
+namespace
+{
+// A value that is not a number stops naming its option (PETSc's own message does not).
+PetscErrorCode CheckNumber(const char *name)
+{
+  char buf[256];
+  PetscBool set;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof(buf), &set));
+  if (!set) PetscFunctionReturn(0);
+  char *end = nullptr;
+  std::strtod(buf, &end);
+  PetscCheck(buf[0] && end && *end == '\0', PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s %s: expected a number (0: off)", name, buf);
+  PetscFunctionReturn(0);
+}
+} // namespace
 
 PetscErrorCode FemMassScalingFromOptions(FemMassScalingOptions *o)
 {
   PetscFunctionBeginUser;
   *o = FemMassScalingOptions();
+  PetscCall(CheckNumber("-fem_mass_scaling_dt"));
+  PetscCall(CheckNumber("-fem_mass_scaling_particles"));
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "Hex8 mass scaling of the bar cage", "rcimpact");
   PetscCall(PetscOptionsReal("-fem_mass_scaling_dt",
                              "Mass-scale the cage's elements whose stable step (before -cfl) is below this (s; 0 = off; LS-DYNA's |DT2MS|)", "",
@@ -20,7 +40,7 @@ PetscErrorCode FemMassScalingFromOptions(FemMassScalingOptions *o)
              "-fem_mass_scaling_dt %g: expected >= 0 s (0: off; a value > 0 scales only the elements below it, as LS-DYNA's negative DT2MS)",
              o->dt);
   PetscCheck(o->particles >= 0 && o->particles <= 1, PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE,
-             "-fem_mass_scaling_particles %g: expected 0 (off) to 1 (the cage's step equals the particles')", o->particles);
+             "-fem_mass_scaling_particles %g: expected 0 (off) to 1 (the cage's step equals the next limit, the particles' or a smaller unscaled body's)", o->particles);
   PetscCheck(!(o->dt > 0 && o->particles > 0), PETSC_COMM_WORLD, PETSC_ERR_ARG_INCOMP,
              "-fem_mass_scaling_dt %g and -fem_mass_scaling_particles %g: give one target, not both", o->dt, o->particles);
   PetscFunctionReturn(0);

@@ -49,6 +49,6 @@ bad_option "-section_spacing" -section_spacing -0.05
 bad_option "-midspan_window" -midspan_window -0.01
 bad_option "-fem_mass_scaling_dt" -fem_mass_scaling_dt -1e-6
 bad_option "-fem_mass_scaling_particles" -fem_mass_scaling_particles 1.5
-bad_option "-fem_mass_scaling_particles" -fem_mass_scaling_particles foo
+bad_option "-fem_mass_scaling_particles foo: expected a number" -fem_mass_scaling_particles foo
 bad_option "give one target" -fem_mass_scaling_dt 1e-6 -fem_mass_scaling_particles 1
 [ $fails -eq 0 ]
