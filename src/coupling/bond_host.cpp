@@ -331,8 +331,7 @@ PetscErrorCode BondSetup(const BondLaw &law, const BondParams &par, const FemBod
     // Tie stiffness and damping from the masses of the node and the concrete point.
     const double m_c = BondConcreteMass(nn, &bi->nbr[first], &bi->w[first], P.mass);
     const bool fixed = bar.fixed && (bar.fixed[node[a]] & FIX_ALL) == FIX_ALL;
-    // the inertial mass (with any mass scaling: the tie keeps omega dt_ref of the unscaled run, solver/mass_scaling.hpp)
-    const double m_a = fixed ? -1.0 : bar.mass[node[a]];
+    const double m_a = fixed ? -1.0 : FemNodePhysicalMass(bar, node[a]); // mass scaling: the physical mass (fem_mass_scaling.hpp)
     const double k = BondTieStiffness(par, m_a, m_c, area[a]);
     const double m_red = m_a > 0.0 ? m_a * m_c / (m_a + m_c) : m_c;
     bi->k_perp[a] = k;

@@ -13,11 +13,9 @@
 // What the added mass does in rcimpact (docs/VERIFICATION.md, "Mass scaling"):
 // it is inertial only. The nodes move with the scaled mass (momentum and
 // kinetic energy count it); their weight stays the physical one
-// (FemBody::mass_phys). The mass-form bond tie (k = 0.5 s m*/dt_ref^2) is
-// sized with the inertial masses and the unscaled step, so it is as stiff
-// against the heavier node as the unscaled run's tie against the light one
-// (the physical mass there left the tie 2-3x softer relative to the node and
-// the I2-N energy error 5x larger: docs/VERIFICATION.md).
+// (FemBody::mass_phys), and the mass-form bond tie is sized with the
+// physical masses and the unscaled step, so the tie stiffness is that of the
+// unscaled run.
 #pragma once
 
 #include <petscsys.h>

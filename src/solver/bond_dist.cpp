@@ -62,7 +62,7 @@ PetscErrorCode SolverBondSetup(Solver *s, const BondLaw &law, const BondParams &
   for (int a = 0; a < nb; ++a) {
     const double m_c = 1.0 / sums[nb + a];
     const bool fixed = bar.fixed && (bar.fixed[node[a]] & fix_all) == fix_all;
-    const double m_a = fixed ? -1.0 : bar.mass[node[a]]; // the inertial mass, as BondSetup
+    const double m_a = fixed ? -1.0 : FemNodePhysicalMass(bar, node[a]); // mass scaling: the physical mass (BondSetup)
     const double k = BondTieStiffness(par, m_a, m_c, area[a]);
     const double m_red = m_a > 0.0 ? m_a * m_c / (m_a + m_c) : m_c;
     bi->k_perp[a] = k;

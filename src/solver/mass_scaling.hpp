@@ -30,8 +30,7 @@ struct SolverMassScaling {
 // when the options are off.
 PetscErrorCode SolverMassScalingApply(Solver *s);
 // The step the mass-form bond tie is sized for: the run's step, but not above
-// the unscaled stable step (with the inertial node masses the tie then keeps
-// the unscaled run's omega dt_ref).
+// the unscaled stable step (so the tie is the unscaled run's).
 double SolverMassScalingTieDt(const Solver *s);
 // run.json "mass_scaling".
 void SolverMassScalingJson(const Solver *s, JsonWriter &w);

@@ -285,9 +285,8 @@ PetscErrorCode SolverCreateInterfaces(Solver *s)
     const Body *B = cage.body;
     const BondLaw &law = s->opt.bond_law;
     BondParams bpar = s->opt.bond; // as read, sized for this run
-    // Mass scaling: sized for the step the run would take without it, with
-    // the inertial (scaled) node masses (BondSetup), so each tie keeps the
-    // omega dt_ref of the unscaled run (solver/mass_scaling.hpp).
+    // Sized for the step the run would take without mass scaling (with the
+    // physical node masses, BondSetup): the tie is that of the unscaled run.
     BondParamsSize(SolverMassScalingTieDt(s), s->sph.kernel, s->sph.h, &bpar);
     // The bonded nodes: those with a bond area (every node of a beam's cage;
     // a specimen's bar is unbonded outside its bonded length).
