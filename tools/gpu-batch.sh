@@ -24,7 +24,9 @@ nvidia-cuda-mps-control -d || true
 nvidia-smi --query-gpu=name,memory.total --format=csv > "$OUT/gpu.txt" 2>&1
 git rev-parse --short=12 HEAD >> "$OUT/gpu.txt" 2>&1
 R=".bundle/rcimpact-runtime/run.sh"; export PYTHON=python3
-tpar=240; [ -n "${GPU_BATCH_SHORT:-}" ] && tpar=100
+# GPU_BATCH_SECONDS: the sets' cut (default 470 s), lower when little device time is left
+T=${GPU_BATCH_SECONDS:-470}
+tpar=$((T < 240 ? T : 240)); [ -n "${GPU_BATCH_SHORT:-}" ] && tpar=100
 timeout $tpar $R test_cuda_parity > "$OUT/parity.log" 2>&1 && echo "parity rc 0" >> "$OUT/parity.log" || echo "parity rc $?" >> "$OUT/parity.log" &
 if [ -x .bundle/rcimpact-runtime/bin/test_cuda_parity_prev ]; then
   timeout $tpar $R test_cuda_parity_prev > "$OUT/parity_prev.log" 2>&1 && echo "parity rc 0" >> "$OUT/parity_prev.log" ||
@@ -36,11 +38,11 @@ if [ -n "${GPU_BATCH_SHORT:-}" ]; then
     > "$OUT/ab10.txt" 2>&1 &
   timeout 200 tools/run-variants.sh -b cuda -s 0.005 -t 0.006 -j 1 -r "$R rcimpact" -c I2-N runs/r5 new= > "$OUT/r5.txt" 2>&1 &
 else
-  timeout 470 tools/run-variants.sh -b cuda -s 0.01 -t 0.06 -j 9 -r "$R rcimpact" runs/ab10 new= intact='-bond_concrete_point intact' \
+  timeout $T tools/run-variants.sh -b cuda -s 0.01 -t 0.06 -j 9 -r "$R rcimpact" runs/ab10 new= intact='-bond_concrete_point intact' \
     band26i='-bond_concrete_point intact -sph_crack_band 2.6' > "$OUT/ab10.txt" 2>&1 &
-  timeout 470 tools/run-variants.sh -b cuda -s 0.0075 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r75 new= intact='-bond_concrete_point intact' \
+  timeout $T tools/run-variants.sh -b cuda -s 0.0075 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r75 new= intact='-bond_concrete_point intact' \
     > "$OUT/r75.txt" 2>&1 &
-  timeout 470 tools/run-variants.sh -b cuda -s 0.005 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r5 new= intact='-bond_concrete_point intact' \
+  timeout $T tools/run-variants.sh -b cuda -s 0.005 -t 0.02 -j 2 -r "$R rcimpact" -c I2-N runs/r5 new= intact='-bond_concrete_point intact' \
     > "$OUT/r5.txt" 2>&1 &
 fi
 wait
