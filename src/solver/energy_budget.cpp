@@ -33,6 +33,9 @@ namespace
 {
 const char *const CLASS_NAMES[ENERGY_NCLASS] = {"cracking", "crushing", "intact"};
 const char *const ZONE_NAMES[ENERGY_NZONE] = {"impact", "span", "supports"};
+// CagePart order (model/body.hpp)
+const char *const CAGE_PART_NAMES[3] = {"tension_bars", "compression_bars", "stirrups"};
+static_assert(CAGE_TENSION_BAR == 0 && CAGE_COMPRESSION_BAR == 1 && CAGE_STIRRUP == 2, "CAGE_PART_NAMES follows CagePart");
 
 // Row layout after time_s.
 enum {
@@ -42,8 +45,8 @@ enum {
   COL_STEEL_WORK = COL_CONCRETE_D + ENERGY_NCLASS * ENERGY_NZONE,
   COL_STEEL_STORED,
   COL_STEEL_PLASTIC,
-  COL_STEEL_PLASTIC_Z, // ENERGY_NZONE: the steel's plastic work by zone of the element's reference centre
-  COL_BOND_SLIP = COL_STEEL_PLASTIC_Z + ENERGY_NZONE,
+  COL_STEEL_PLASTIC_PZ, // 3 cage parts x ENERGY_NZONE, part-major: the steel's plastic work by part and zone of the cell's reference centre
+  COL_BOND_SLIP = COL_STEEL_PLASTIC_PZ + 3 * ENERGY_NZONE,
   COL_BOND_TIE,
   COL_CONTACT,
   COL_AV,
@@ -59,7 +62,8 @@ std::vector<std::string> EnergyBudgetColumns()
   for (int k = 0; k < ENERGY_NCLASS; ++k)
     for (int z = 0; z < ENERGY_NZONE; ++z) c.push_back(std::string("concrete_") + CLASS_NAMES[k] + "_" + ZONE_NAMES[z] + "_J");
   for (const char *n : {"steel_work_J", "steel_stored_J", "steel_plastic_J"}) c.push_back(n);
-  for (int z = 0; z < ENERGY_NZONE; ++z) c.push_back(std::string("steel_plastic_") + ZONE_NAMES[z] + "_J");
+  for (const char *part : CAGE_PART_NAMES)
+    for (int z = 0; z < ENERGY_NZONE; ++z) c.push_back(std::string("steel_plastic_") + part + "_" + ZONE_NAMES[z] + "_J");
   for (const char *n : {"bond_slip_J", "bond_tie_J", "contact_J", "av_J", "as_J", "hourglass_J"}) c.push_back(n);
   return c;
 }
@@ -113,16 +117,17 @@ PetscErrorCode EnergyBudgetRecord(Solver *s)
     const FemMaterial &mat = cage.body->mat;
     const ElasticParams &el = mat.id == FEM_MATERIAL_J2 ? mat.j2.elastic : mat.elastic;
     // MPI: each cell on the rank that steps it (its stress and work are current there)
-    const FemBody &fb = cage.fb;
+    const Body &cb = *cage.body;
     for (int e = cage.own_begin; e < cage.own_end; ++e) {
       const double W = cage.work_total[e] + cage.work[e];
       v[COL_STEEL_WORK] += W;
       // the cell's current volume is within a strain of vol0: the stored energy is a small share
       const double psi = EnergyElasticStored(&cage.stress[6 * (size_t)e], el.E, el.nu, cage.vol0[e]);
       v[COL_STEEL_STORED] += psi;
-      double xc = 0.0; // reference centre's x
-      for (int k = 0; k < 8; ++k) xc += 0.125 * fb.X0[3 * (size_t)fb.conn[8 * (size_t)e + k]];
-      v[COL_STEEL_PLASTIC_Z + EnergyParticleZone(xc, c.x_impact, c.x_left_support, c.x_right_support, c.beam_height)] += W - psi;
+      // a specimen's bar counts as a tension bar
+      const int part = e < (int)cb.cell_part.size() ? cb.cell_part[e] : CAGE_TENSION_BAR;
+      const int z = EnergyParticleZone(cb.cell_x0[3 * (size_t)e], c.x_impact, c.x_left_support, c.x_right_support, c.beam_height);
+      v[COL_STEEL_PLASTIC_PZ + part * ENERGY_NZONE + z] += W - psi;
     }
   }
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, v, COL_COUNT, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
