@@ -213,7 +213,7 @@ struct CudaParticleSet {
 int CudaDevSetParticles(CudaDev *dev, const CudaParticleSet &ps);
 
 // Ghost fields (the halo column of sph/particle_fields.hpp): RATES x, v,
-// mass, rho (before the rates pass); MOMENTUM rho, stress, failed, cs and,
+// mass, rho (before the rates pass); MOMENTUM rho, stress, failed, cs, avf and,
 // with the corrected form, A^-1 (before the momentum pass). Stride: doubles
 // per particle.
 enum CudaHaloKind : int { CUDA_HALO_RATES = 0, CUDA_HALO_MOMENTUM = 1 };

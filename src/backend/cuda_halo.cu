@@ -8,7 +8,7 @@
 namespace
 {
 constexpr int BS = 256;
-constexpr int MAX_FIELDS = 5;
+constexpr int MAX_FIELDS = 6;
 static_assert(ParticleHaloFieldCount(PF_HALO_RATES, true) <= MAX_FIELDS && ParticleHaloFieldCount(PF_HALO_MOMENTUM, true) <= MAX_FIELDS,
               "CUDA halo: more ghost fields in the particle-field table than HaloFields holds");
 

@@ -138,7 +138,7 @@ __global__ void MomentumPrepKernel(const CudaScalars *S, const int *skip, SphSet
   if (i < P.n_total) SphMomentumPrepKernel(s, P, i);
 }
 
-template <int FORM, int KERNEL, int ASM>
+template <int FORM, int KERNEL, int ASM, int AVS>
 __global__ void __launch_bounds__(BS_MOM) MomentumKernel(CudaScalars *S, const int *skip, SphSettings s, SphKernelConsts kc, double inv_w_dp,
                                                          SphParticles P, NeighborView nb, double *red, int off_av, int off_as)
 {
@@ -147,7 +147,7 @@ __global__ void __launch_bounds__(BS_MOM) MomentumKernel(CudaScalars *S, const i
   double pav = 0.0, pas = 0.0;
   if (i < P.n_owned) {
     // the kick that follows is dtv (SolverStep)
-    const int st = SphMomentumKernelT<FORM, KERNEL, ASM>(s, kc, inv_w_dp, S->dtv, P, nb, i, &pav, &pas);
+    const int st = SphMomentumKernelT<FORM, KERNEL, ASM, AVS>(s, kc, inv_w_dp, S->dtv, P, nb, i, &pav, &pas);
     if (st) CudaFlag(S, CUDA_PHASE_MOMENTUM, st, i);
   }
   const double v[2] = {pav, pas};
@@ -713,15 +713,23 @@ struct MomentumLaunch {
   int off_av, off_as;
 };
 
+template <int FORM, int KERNEL, int AVS>
+void LaunchMomentumAs(int asm_mode, const MomentumLaunch &m)
+{
+  if (asm_mode == SPH_AS_OFF)
+    MomentumKernel<FORM, KERNEL, SPH_AS_OFF, AVS><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
+  else if (asm_mode == SPH_AS_N4)
+    MomentumKernel<FORM, KERNEL, SPH_AS_N4, AVS><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
+  else
+    MomentumKernel<FORM, KERNEL, SPH_AS_POW, AVS><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
+}
+
+// the viscosity switch (-sph_av_switch), then the artificial-stress mode
 template <int FORM, int KERNEL>
 void LaunchMomentum(int asm_mode, const MomentumLaunch &m)
 {
-  if (asm_mode == SPH_AS_OFF)
-    MomentumKernel<FORM, KERNEL, SPH_AS_OFF><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
-  else if (asm_mode == SPH_AS_N4)
-    MomentumKernel<FORM, KERNEL, SPH_AS_N4><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
-  else
-    MomentumKernel<FORM, KERNEL, SPH_AS_POW><<<m.grid, BS_MOM, 0, m.st>>>(m.S, m.skip, m.sph, m.kc, m.inv_w_dp, m.P, m.nb, m.red, m.off_av, m.off_as);
+  if (m.sph.av_switch == SPH_AV_SWITCH_BALSARA) LaunchMomentumAs<FORM, KERNEL, SPH_AV_SWITCH_BALSARA>(asm_mode, m);
+  else LaunchMomentumAs<FORM, KERNEL, SPH_AV_SWITCH_NONE>(asm_mode, m);
 }
 
 // Several ranks, after the contact pass: each contact body's node contact

@@ -18,7 +18,7 @@ double Wall()
 
 // Fields the pair passes read from ghosts (the particle-field table's halo
 // column): the rates pass reads x, v, mass, rho; the momentum pass (after
-// rho += dt drho and the stress update) rho, stress, failed, cs and, with the
+// rho += dt drho and the stress update) rho, stress, failed, cs, avf and, with the
 // corrected form, ainv.
 std::vector<SolverParticleArray> HaloFields(Solver *s, unsigned kind)
 {

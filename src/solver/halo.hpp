@@ -17,7 +17,7 @@
 //   SolverReduceBodyForces sum of the node forces and interface sums over ranks
 //   bond                   SolverBondApply (stencils split by owner, the concrete
 //                          motion at each bar node summed over ranks)
-//   SolverHaloMomentum     ghost refresh (rho, stress, failed, cs; ainv with the
+//   SolverHaloMomentum     ghost refresh (rho, stress, failed, cs, avf; ainv with the
 //                          corrected form: the table's halo column)
 //   momentum, integrate
 // With one rank every call reduces to the serial code path (no messages).

@@ -164,7 +164,7 @@ PetscErrorCode PhaseMomentum(Solver *s, HostStep &h)
 {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(s->ev_momentum, 0, 0, 0, 0));
-  PetscCall(SolverHaloMomentum(s)); // MPI: ghosts' rho, stress, failed, cs, ainv
+  PetscCall(SolverHaloMomentum(s)); // MPI: ghosts' rho, stress, failed, cs, avf, ainv
   double av_pw = 0, as_pw = 0;
   // With dt_kick the viscosity and artificial-stress powers are the exact work
   // of those forces over the coming kick (they need fext in place: above).

@@ -66,6 +66,7 @@
   X(acc,        "acc",        3,                  SCRATCH, NONE,               nullptr,           nullptr,    "",                         SPH,  POOL,    "particle accelerations")          \
   X(fext,       "fext",       3,                  SCRATCH, NONE,               nullptr,           nullptr,    "",                         SPH,  POOL,    "particle interface forces")       \
   X(cs,         "cs",         1,                  SCRATCH, MOMENTUM,           nullptr,           nullptr,    "",                         SPH,  OWN,     "particle sound speeds")           \
+  X(avf,        "avf",        1,                  SCRATCH, MOMENTUM,           nullptr,           nullptr,    "",                         SPH,  OWN,     "particle viscosity switches")     \
   X(ainv,       "ainv",       6,                  SCRATCH, MOMENTUM_CORRECTED, nullptr,           nullptr,    "",                         SPH,  POOL,    "particle kernel corrections")     \
   X(vol,        "vol",        1,                  SCRATCH, NONE,               nullptr,           nullptr,    "",                         SPH,  POOL,    "particle volumes")                \
   X(srho2,      "srho2",      6,                  SCRATCH, NONE,               nullptr,           nullptr,    "",                         SPH,  POOL,    "particle stress / rho^2")         \
@@ -212,9 +213,9 @@ static_assert(particle_fields_detail::NamesUnique(), "particle fields: a name, s
 static_assert(particle_fields_detail::RowsConsistent(), "particle fields: a row breaks a rule of the table (see RowsConsistent)");
 static_assert(PARTICLE_FIELDS[0].swarm && particle_fields_detail::StrEq(PARTICLE_FIELDS[0].name, "x"),
               "particle fields: the first row is the positions, the swarm's PIC coordinates");
-// The rates exchange sends x, v, mass, rho; the momentum one rho, stress, failed, cs (+ A^-1 corrected).
-static_assert(ParticleHaloStride(PF_HALO_RATES, false) == 8 && ParticleHaloStride(PF_HALO_MOMENTUM, false) == 9 &&
-                  ParticleHaloStride(PF_HALO_MOMENTUM, true) == 15,
+// The rates exchange sends x, v, mass, rho; the momentum one rho, stress, failed, cs, avf (+ A^-1 corrected).
+static_assert(ParticleHaloStride(PF_HALO_RATES, false) == 8 && ParticleHaloStride(PF_HALO_MOMENTUM, false) == 10 &&
+                  ParticleHaloStride(PF_HALO_MOMENTUM, true) == 16,
               "particle fields: the ghost exchanges changed (update the comment of halo.hpp and this check)");
 // SphParticles is its two counts, one pointer per SPH row of the table, and
 // the two optional power outputs (pow_int, pow_av), which the solver does not store.

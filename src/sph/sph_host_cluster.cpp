@@ -66,12 +66,13 @@ inline vd Load(const double *a, int stride, int off, const Lanes &ln)
   return r;
 }
 
-// The members' positions and velocities, as SphPairIAt, and for the momentum
-// pass (rho_c) their densities and sound speeds (else zero).
-inline SphPairI<vd> LoadI(const SphParticles &p, const Lanes &ln, bool rho_c)
+// The members' positions and velocities, as SphPairIAt, for the momentum
+// pass (rho_c) their densities and sound speeds, and with the viscosity
+// switch on (avf) their switches (else zero).
+inline SphPairI<vd> LoadI(const SphParticles &p, const Lanes &ln, bool rho_c, bool avf = false)
 {
   return {Load(p.x, 3, 0, ln), Load(p.x, 3, 1, ln), Load(p.x, 3, 2, ln), Load(p.v, 3, 0, ln), Load(p.v, 3, 1, ln), Load(p.v, 3, 2, ln),
-          rho_c ? Load(p.rho, 1, 0, ln) : vd{}, rho_c ? Load(p.cs, 1, 0, ln) : vd{}};
+          rho_c ? Load(p.rho, 1, 0, ln) : vd{}, rho_c ? Load(p.cs, 1, 0, ln) : vd{}, avf ? Load(p.avf, 1, 0, ln) : vd{}};
 }
 
 template <int KERNEL>
@@ -102,7 +103,7 @@ int RatesCluster(const SphKernelConsts &kc, const SphClusterView &cl, const SphP
   return status;
 }
 
-template <int FORM, int KERNEL, int ASM>
+template <int FORM, int KERNEL, int ASM, int AVS>
 int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick, const SphParticles &p,
                     const SphClusterView &cl, double *power)
 {
@@ -112,14 +113,14 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
   int status = RC_STATUS_OK;
   for (int c = 0; c < cl.n_clusters; ++c) {
     const Lanes ln(cl, c);
-    const SphPairI<vd> pi = LoadI(p, ln, true);
+    const SphPairI<vd> pi = LoadI(p, ln, true, AVS == SPH_AV_SWITCH_BALSARA);
     vd gsx = {}, gsy = {}, gsz = {}, ax = {}, ay = {}, az = {}, pav = {};
     vd grx = {}, gry = {}, grz = {};
     vd avx = {}, avy = {}, avz = {}, asx = {}, asy = {}, asz = {};
     const int kbeg = cl.offsets[c], kend = cl.offsets[c + 1];
     for (int k = kbeg; k < kend; ++k) {
       const SphMomSums<vd> a = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
-      SphMomentumPair<FORM, KERNEL, ASM>(kc, pc, p, pi, nbr[k], a);
+      SphMomentumPair<FORM, KERNEL, ASM, AVS>(kc, pc, p, pi, nbr[k], a);
     }
     for (int l = 0; l < VL; ++l) {
       if (!ln.real[l]) continue;
@@ -133,13 +134,21 @@ int MomentumCluster(const SphSettings &s, const SphKernelConsts &kc, double inv_
   return status;
 }
 
+template <int FORM, int KERNEL, int ASM>
+int MomentumClusterAv(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick, const SphParticles &p,
+                      const SphClusterView &cl, double *power)
+{
+  if (s.av_switch == SPH_AV_SWITCH_BALSARA) return MomentumCluster<FORM, KERNEL, ASM, SPH_AV_SWITCH_BALSARA>(s, kc, inv_w_dp, dt_kick, p, cl, power);
+  return MomentumCluster<FORM, KERNEL, ASM, SPH_AV_SWITCH_NONE>(s, kc, inv_w_dp, dt_kick, p, cl, power);
+}
+
 template <int FORM, int KERNEL>
 int MomentumClusterAs(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick, const SphParticles &p,
                       const SphClusterView &cl, double *power)
 {
-  if (!(s.as_eps > 0.0)) return MomentumCluster<FORM, KERNEL, SPH_AS_OFF>(s, kc, inv_w_dp, dt_kick, p, cl, power);
-  if (s.as_n == 4.0) return MomentumCluster<FORM, KERNEL, SPH_AS_N4>(s, kc, inv_w_dp, dt_kick, p, cl, power);
-  return MomentumCluster<FORM, KERNEL, SPH_AS_POW>(s, kc, inv_w_dp, dt_kick, p, cl, power);
+  if (!(s.as_eps > 0.0)) return MomentumClusterAv<FORM, KERNEL, SPH_AS_OFF>(s, kc, inv_w_dp, dt_kick, p, cl, power);
+  if (s.as_n == 4.0) return MomentumClusterAv<FORM, KERNEL, SPH_AS_N4>(s, kc, inv_w_dp, dt_kick, p, cl, power);
+  return MomentumClusterAv<FORM, KERNEL, SPH_AS_POW>(s, kc, inv_w_dp, dt_kick, p, cl, power);
 }
 } // namespace
 

@@ -5,10 +5,11 @@
 
 static const char *const SphKernelNames[] = {"wendland", "cubic", "SphKernelType", "SPH_KERNEL_", nullptr};
 static const char *const SphMomentumNames[] = {"symmetric", "corrected", "SphMomentumForm", "SPH_MOMENTUM_", nullptr};
+static const char *const SphAvSwitchNames[] = {"none", "balsara", "SphAvSwitch", "SPH_AV_SWITCH_", nullptr};
 
 PetscErrorCode SphOptionsFromOptions(PetscOptionItems *PetscOptionsObject, SphOptions *o)
 {
-  PetscInt kernel = SPH_KERNEL_WENDLAND_C2, form = SPH_MOMENTUM_CORRECTED;
+  PetscInt kernel = SPH_KERNEL_WENDLAND_C2, form = SPH_MOMENTUM_CORRECTED, av_switch = SPH_AV_SWITCH_NONE;
   SphSettings *s = &o->set;
   PetscFunctionBeginUser;
   std::memset(o, 0, sizeof(*o));
@@ -47,6 +48,13 @@ PetscErrorCode SphOptionsFromOptions(PetscOptionItems *PetscOptionsObject, SphOp
                               &form, nullptr));
   PetscCall(PetscOptionsReal("-sph_av_alpha", "Monaghan artificial viscosity, linear coefficient", "", s->av_alpha, &s->av_alpha, nullptr));
   PetscCall(PetscOptionsReal("-sph_av_beta", "Monaghan artificial viscosity, quadratic coefficient", "", s->av_beta, &s->av_beta, nullptr));
+  // Balsara (1995, J. Comput. Phys. 121, 357): the viscosity of each pair times
+  // (f_i + f_j)/2, f = |div v| / (|div v| + |curl v| + 1e-4 c/h), so that it acts
+  // in compression and not in shear or rotation (sph_pair_kern.hpp).
+  PetscCall(PetscOptionsEList("-sph_av_switch",
+                              "Artificial-viscosity switch: none (Monaghan's Pi everywhere) or balsara (Pi x (f_i + f_j)/2, "
+                              "f = |div v|/(|div v| + |curl v| + 1e-4 c/h), Balsara 1995)",
+                              "", SphAvSwitchNames, 2, SphAvSwitchNames[av_switch], &av_switch, nullptr));
   PetscCall(PetscOptionsReal("-sph_as_eps", "Artificial stress factor (0: off)", "", s->as_eps, &s->as_eps, nullptr));
   PetscCall(PetscOptionsReal("-sph_as_n", "Artificial stress exponent", "", s->as_n, &s->as_n, nullptr));
   PetscCall(PetscOptionsReal("-sph_fail_damage", "Damage at which a particle is failed (compression only)", "", s->fail_damage,
@@ -56,6 +64,7 @@ PetscErrorCode SphOptionsFromOptions(PetscOptionItems *PetscOptionsObject, SphOp
   PetscOptionsHeadEnd();
   s->kernel = (int)kernel;
   s->momentum_form = (int)form;
+  s->av_switch = (int)av_switch;
   s->spacing = o->spacing;
   s->h = o->h_factor * o->spacing;
   PetscCheck(o->spacing > 0 && std::isfinite(o->spacing), PETSC_COMM_WORLD, PETSC_ERR_ARG_OUTOFRANGE, "-sph_spacing %g: expected a positive value",

@@ -11,8 +11,9 @@
 //   rates       L_i = B_i A_i^-1, drho_i = -rho_i tr L_i
 //   stress      Jaumann rotation + material update, failure flag, stress power
 //   momentum    prepass over [0, n_total) (stress part, artificial stress R),
-//               then acc_i with artificial viscosity and artificial stress,
-//               in one of two forms (SphMomentumForm).
+//               then acc_i with artificial viscosity (optionally switched,
+//               SphAvSwitch) and artificial stress, in one of two forms
+//               (SphMomentumForm).
 #pragma once
 
 #include <math.h>
@@ -66,12 +67,13 @@ template <class T> struct SphPairI {
   T x, y, z; // position
   T u, v, w; // velocity
   T rho, c;  // density and sound speed: the momentum pass only
+  T f;       // viscosity switch (SphAvSwitchFactor): the momentum pass with -sph_av_switch balsara only
 };
 
-// Particle i's position and velocity (rho and c are left zero: the rates pass reads neither).
+// Particle i's position and velocity (rho, c and f are left zero: the rates pass reads none of them).
 RC_HDI SphPairI<double> SphPairIAt(const SphParticles &p, int i)
 {
-  return {p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2], p.v[3 * i], p.v[3 * i + 1], p.v[3 * i + 2], 0.0, 0.0};
+  return {p.x[3 * i], p.x[3 * i + 1], p.x[3 * i + 2], p.v[3 * i], p.v[3 * i + 1], p.v[3 * i + 2], 0.0, 0.0, 0.0};
 }
 
 // ---------------------------------------------------------------- tensors
@@ -243,6 +245,26 @@ RC_HDI int SphRatesKernel(const SphKernelConsts &kc, const SphParticles &p, cons
 
 // ---------------------------------------------------------------- pass 2: stress
 
+// Balsara's (1995) switch: eps c / h keeps f finite where the flow is at rest.
+// eps = 1e-4 is Balsara's value (J. Comput. Phys. 121, 357, eq. 4.1), the one
+// Owen (2004) and the SPH-EXA and Gadget codes use.
+constexpr double SPH_BALSARA_EPS = 1e-4;
+
+// The viscosity switch of one particle from its velocity gradient L (row
+// major, L[3a + b] = dv_a/dx_b), sound speed c and smoothing length h:
+//   f = |div v| / (|div v| + |curl v| + eps c / h)   (Balsara 1995),
+// ~1 where the flow is compressive or dilatational (div v dominates: the
+// crushing under the head, shocks), ~0 where it is shear or rotation (the
+// bending span's ringing). The momentum pass multiplies each pair's Monaghan
+// Pi_ij by (f_i + f_j) / 2, which keeps it symmetric in i and j.
+RC_HDI double SphAvSwitchFactor(const double L[9], double c, double h)
+{
+  const double div = fabs(L[0] + L[4] + L[8]);
+  const double wx = L[7] - L[5], wy = L[2] - L[6], wz = L[3] - L[1]; // curl v
+  const double curl = sqrt(wx * wx + wy * wy + wz * wz);
+  return div / (div + curl + SPH_BALSARA_EPS * c / h);
+}
+
 // Stress update of owned particle i over dt from L_i: Jaumann rotation, the
 // concrete model, failure flag (irreversible) and sound speed. *power gets the
 // stress power V_i sigma_eff:D_i (trapezoidal in time: mean of the effective
@@ -286,6 +308,8 @@ RC_HDI int SphStressKernel(const SphSettings &s, const ConcreteParams &cp, doubl
     if (!IsFinite(sig[k])) status |= RC_STATUS_NAN;
   }
   p.cs[i] = ConcreteWaveSpeed(cp);
+  // the viscosity switch from this step's L, for this step's momentum pass (scratch: a restart recomputes it)
+  if (p.avf) p.avf[i] = s.av_switch == SPH_AV_SWITCH_BALSARA ? SphAvSwitchFactor(p.L + 9 * i, p.cs[i], s.h) : 1.0;
   *power = p.mass[i] / p.rho[i] * Sym6Ddot(s_old, D);
   if (p.work) p.work[i] += dt * *power; // regional energy recorder (the same work as the internal energy's)
   return status;
@@ -404,7 +428,7 @@ RC_HDI SphMomPairConsts SphMomPairSetup(const SphSettings &s, const SphKernelCon
 // (SphMomentumFinish); the same for R_i (gr). No branch (the gather loop may be
 // vectorised). Each term is written as a scalar factor times dx (gradW = F dx):
 // the fewest multiplies (the momentum loops are bound by them).
-template <int FORM, int KERNEL, int ASM, class T>
+template <int FORM, int KERNEL, int ASM, int AVS, class T>
 RC_HDI void SphMomentumPair(const SphKernelConsts &kc, const SphMomPairConsts &c, const SphParticles &p, const SphPairI<T> &pi, int j,
                             SphMomSums<T> a)
 {
@@ -417,6 +441,7 @@ RC_HDI void SphMomentumPair(const SphKernelConsts &kc, const SphMomPairConsts &c
   const double *SPH_RESTRICT tsym = p.srho2;
   const double *SPH_RESTRICT tcor = p.scorr;
   const double *SPH_RESTRICT asr = p.as_r;
+  const double *SPH_RESTRICT avf = p.avf;
   const double h = c.h, eta2 = c.eta2, alpha = c.alpha, beta = c.beta;
   const T dx = pi.x - x[3 * j], dy = pi.y - x[3 * j + 1], dz = pi.z - x[3 * j + 2];
   const T r2 = dx * dx + dy * dy + dz * dz;
@@ -458,7 +483,8 @@ RC_HDI void SphMomentumPair(const SphKernelConsts &kc, const SphMomPairConsts &c
   const T vdx = vdx0 < 0.0 ? vdx0 : 0.0;
   const T den = r2 + eta2;
   const T mpi = 2.0 * mj * h * vdx * (-alpha * 0.5 * (pi.c + cs[j]) * den + beta * h * vdx) / (den * den * (pi.rho + rho[j]));
-  const T mpf = mpi * F;
+  // Balsara's switch (AVS = SPH_AV_SWITCH_BALSARA): Pi_ij (f_i + f_j) / 2
+  const T mpf = (AVS == SPH_AV_SWITCH_BALSARA ? mpi * (0.5 * (pi.f + avf[j])) : mpi) * F;
   a.pav += mpf * vdx;
   a.avx -= mpf * dx, a.avy -= mpf * dy, a.avz -= mpf * dz;
 }
@@ -471,6 +497,7 @@ RC_HDI void SphMomentumPair(const SphKernelConsts &kc, const SphMomPairConsts &c
 // the Monaghan (1992) viscosity
 //   Pi_ij = (-alpha cbar mu + beta mu^2) / rhobar  for v_ij . x_ij < 0 (else 0),
 //   mu = h v_ij . x_ij / (r^2 + 0.01 h^2),
+// times (f_i + f_j) / 2 with Balsara's switch (AVS = SPH_AV_SWITCH_BALSARA; f = p.avf),
 // and f_ij = W(r_ij) / W(spacing) (inv_w_dp = 1 / W(spacing)). m_i times every
 // pair term is antisymmetric in i, j, so sum_i m_i acc_i = 0 to round-off.
 //
@@ -486,7 +513,7 @@ RC_HDI void SphMomentumPair(const SphKernelConsts &kc, const SphMomPairConsts &c
 // (both forces correlate with the acceleration: 2% over three periods of a
 // vibrating block at CFL 0.3). dt_kick = 0 gives the instantaneous powers.
 // Returns RC_STATUS_NAN when acc_i is not finite.
-template <int FORM, int KERNEL, int ASM>
+template <int FORM, int KERNEL, int ASM, int AVS>
 RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick,
                               const SphParticles &p, const NeighborView &nb, int i, double *p_av, double *p_as)
 {
@@ -494,6 +521,7 @@ RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, d
   const SphMomPairConsts c = SphMomPairSetup(s, kc, inv_w_dp);
   SphPairI<double> pi = SphPairIAt(p, i);
   pi.rho = p.rho[i], pi.c = p.cs[i];
+  if (AVS == SPH_AV_SWITCH_BALSARA) pi.f = p.avf[i];
   double gsx = 0, gsy = 0, gsz = 0, ax = 0, ay = 0, az = 0, pav = 0;
   double grx = 0, gry = 0, grz = 0;
   double avx = 0, avy = 0, avz = 0, asx = 0, asy = 0, asz = 0; // viscous and artificial-stress parts of acc_i
@@ -501,20 +529,29 @@ RC_HDI int SphMomentumKernelT(const SphSettings &s, const SphKernelConsts &kc, d
   SPH_SIMD_REDUCTION(gsx, gsy, gsz, ax, ay, az, pav, grx, gry, grz, avx, avy, avz, asx, asy, asz)
   for (int k = kbeg; k < kend; ++k) {
     const SphMomSums<double> a = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
-    SphMomentumPair<FORM, KERNEL, ASM>(kc, c, p, pi, nbr[k], a);
+    SphMomentumPair<FORM, KERNEL, ASM, AVS>(kc, c, p, pi, nbr[k], a);
   }
   const double sums[SPH_MOM_SUMS] = {gsx, gsy, gsz, ax, ay, az, grx, gry, grz, asx, asy, asz, avx, avy, avz, pav};
   const double vel_i[3] = {pi.u, pi.v, pi.w};
   return SphMomentumFinish<FORM, ASM>(dt_kick, p, i, sums, pi.rho, p.mass[i], vel_i, p_av, p_as);
 }
 
+template <int FORM, int KERNEL, int ASM>
+RC_HDI int SphMomentumKernelAv(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick,
+                               const SphParticles &p, const NeighborView &nb, int i, double *p_av, double *p_as)
+{
+  if (s.av_switch == SPH_AV_SWITCH_BALSARA)
+    return SphMomentumKernelT<FORM, KERNEL, ASM, SPH_AV_SWITCH_BALSARA>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
+  return SphMomentumKernelT<FORM, KERNEL, ASM, SPH_AV_SWITCH_NONE>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
+}
+
 template <int FORM, int KERNEL>
 RC_HDI int SphMomentumKernelAs(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick,
                                const SphParticles &p, const NeighborView &nb, int i, double *p_av, double *p_as)
 {
-  if (!(s.as_eps > 0.0)) return SphMomentumKernelT<FORM, KERNEL, SPH_AS_OFF>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
-  if (s.as_n == 4.0) return SphMomentumKernelT<FORM, KERNEL, SPH_AS_N4>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
-  return SphMomentumKernelT<FORM, KERNEL, SPH_AS_POW>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
+  if (!(s.as_eps > 0.0)) return SphMomentumKernelAv<FORM, KERNEL, SPH_AS_OFF>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
+  if (s.as_n == 4.0) return SphMomentumKernelAv<FORM, KERNEL, SPH_AS_N4>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
+  return SphMomentumKernelAv<FORM, KERNEL, SPH_AS_POW>(s, kc, inv_w_dp, dt_kick, p, nb, i, p_av, p_as);
 }
 
 RC_HDI int SphMomentumKernel(const SphSettings &s, const SphKernelConsts &kc, double inv_w_dp, double dt_kick,

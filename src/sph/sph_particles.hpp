@@ -26,6 +26,11 @@ struct SphParticles {
   double *acc;  // [3n] SPH acceleration (internal + artificial terms), m/s^2
   double *fext; // [3n] interface force on the particle (contact, bond), N
   double *cs;   // [n]  sound speed used by the artificial viscosity, m/s (set by the stress update)
+  // Viscosity switch f_i in [0, 1] (SphAvSwitchFactor), set by the stress update
+  // from the rates pass's L_i, read by the momentum pass on [0, n_total) (ghosts:
+  // the momentum halo); 1 with -sph_av_switch none. May be null where the
+  // switch is off (the tests' stores).
+  double *avf = nullptr; // [n]
 
   // Inverse kernel-correction matrix A^-1 written by the rates pass (identity
   // where the uncorrected gradient was used); the corrected momentum form
@@ -59,6 +64,11 @@ enum SphKernelType : int { SPH_KERNEL_WENDLAND_C2 = 0, SPH_KERNEL_CUBIC_SPLINE =
 //              Lok 1999): free surfaces carry the right stiffness and the stress
 //              power equals the work of the forces exactly.
 enum SphMomentumForm : int { SPH_MOMENTUM_SYMMETRIC = 0, SPH_MOMENTUM_CORRECTED = 1 };
+// Switch of the artificial viscosity (-sph_av_switch, see sph_pair_kern.hpp):
+//   NONE     Pi_ij as it is (Monaghan 1992, constant alpha and beta);
+//   BALSARA  Pi_ij (f_i + f_j) / 2, f = |div v| / (|div v| + |curl v| + 1e-4 c / h)
+//            (Balsara 1995, J. Comput. Phys. 121, 357): off in shear and rotation.
+enum SphAvSwitch : int { SPH_AV_SWITCH_NONE = 0, SPH_AV_SWITCH_BALSARA = 1 };
 
 struct SphSettings {
   int kernel;         // SphKernelType
@@ -66,6 +76,7 @@ struct SphSettings {
   double spacing;     // initial particle spacing, m
   double av_alpha;    // Monaghan artificial viscosity, linear term
   double av_beta;     // Monaghan artificial viscosity, quadratic term
+  int av_switch;      // SphAvSwitch
   double as_eps;      // artificial-stress factor (Gray, Monaghan & Swift 2001), 0 = off
   double as_n;        // artificial-stress exponent
   double fail_damage; // damage at and above which a particle is failed (compression only)

@@ -78,7 +78,7 @@ int main(int argc, char **argv)
   st.x0 = st.x;
   SphSettings s;
   s.kernel = SPH_KERNEL_WENDLAND_C2, s.spacing = dx, s.h = 1.3 * dx;
-  s.av_alpha = 1.0, s.av_beta = 2.0, s.as_eps = 0.3, s.as_n = 4.0, s.fail_damage = 0.99;
+  s.av_alpha = 1.0, s.av_beta = 2.0, s.av_switch = SPH_AV_SWITCH_NONE, s.as_eps = 0.3, s.as_n = 4.0, s.fail_damage = 0.99;
   s.momentum_form = SPH_MOMENTUM_CORRECTED;
   NeighborList nl;
   const double tb = Best(3, [&] { NeighborListBuild(&nl, st.n, st.n, st.x.data(), 2.0 * s.h, skin_factor * dx); });

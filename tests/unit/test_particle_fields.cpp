@@ -33,8 +33,10 @@ static_assert(PARTICLE_FIELDS[PF_work_total].dev == PF_DEV_NONE && PARTICLE_FIEL
 // The sound speed is scratch on both backends (the stress update writes it before the momentum pass reads it).
 static_assert(PARTICLE_FIELDS[PF_cs].kind == PF_SCRATCH && !ParticleFieldCarried(PF_cs), "");
 static_assert(ParticleHaloStride(PF_HALO_RATES, false) == 8 && ParticleHaloStride(PF_HALO_RATES, true) == 8, "");
-static_assert(ParticleHaloStride(PF_HALO_MOMENTUM, false) == 9 && ParticleHaloStride(PF_HALO_MOMENTUM, true) == 15, "");
-static_assert(ParticleHaloMaxStride() == 15, "");
+// The viscosity switch too: the stress update writes it before the momentum pass reads it (ghosts: its halo).
+static_assert(PARTICLE_FIELDS[PF_avf].kind == PF_SCRATCH && !ParticleFieldCarried(PF_avf), "");
+static_assert(ParticleHaloStride(PF_HALO_MOMENTUM, false) == 10 && ParticleHaloStride(PF_HALO_MOMENTUM, true) == 16, "");
+static_assert(ParticleHaloMaxStride() == 16, "");
 } // namespace
 
 TEST_CASE("Particle-field table: names unique, rows consistent", "[fields]")

@@ -64,6 +64,7 @@ inline SphSettings SphTestSettings(int kernel, double dx, int form = SPH_MOMENTU
   s.h = 1.3 * dx;
   s.av_alpha = 1.0; // Monaghan (1992) values for solids
   s.av_beta = 2.0;
+  s.av_switch = SPH_AV_SWITCH_NONE;
   s.as_eps = 0.3; // Gray, Monaghan & Swift (2001)
   s.as_n = 4.0;
   s.fail_damage = 0.99;
