@@ -175,3 +175,67 @@ TEST_CASE("Balsara switch: the viscous force is f times Monaghan's, zero in rigi
     CHECK(MaxAbs(a_on) < 0.6 * scale);
   }
 }
+
+TEST_CASE("Balsara switch: the pair factor (f_i + f_j)/2, and the cluster loop with f varying by particle", "[sph][av]")
+{
+  SECTION("two approaching particles: the viscous force scales by (f_i + f_j)/2, and stays equal and opposite")
+  {
+    SphTestStore st;
+    SphTestLattice(st, 2, 1, 1, DX, RHO);
+    st.v[0] = 3.0, st.v[3] = -2.0; // approaching along x
+    for (int i = 0; i < 2; ++i) st.cs[i] = 3700.0;
+    std::vector<double> avf = {0.2, 0.7};
+    SphSettings s = SphTestSettings(SPH_KERNEL_WENDLAND_C2, DX, SPH_MOMENTUM_SYMMETRIC);
+    s.as_eps = 0.0;
+    NeighborList nl;
+    REQUIRE(NeighborListBuild(&nl, 2, 2, st.x.data(), 2.0 * s.h, 0.0) == 0);
+    SphParticles p = st.View();
+    p.avf = avf.data();
+    double a_none[6], a_on[6], pav_none, pav_on, pas;
+    REQUIRE(SphComputeAcceleration(s, NeighborListGetView(nl), 0.0, p, &pav_none, &pas) == RC_STATUS_OK);
+    std::copy(st.acc.begin(), st.acc.end(), a_none);
+    s.av_switch = SPH_AV_SWITCH_BALSARA;
+    REQUIRE(SphComputeAcceleration(s, NeighborListGetView(nl), 0.0, p, &pav_on, &pas) == RC_STATUS_OK);
+    std::copy(st.acc.begin(), st.acc.end(), a_on);
+    REQUIRE(a_none[0] < 0.0); // the viscosity decelerates the particle moving in +x
+    CHECK(a_on[0] == Approx(0.45 * a_none[0]).epsilon(1e-14));
+    CHECK(a_on[3] == Approx(0.45 * a_none[3]).epsilon(1e-14));
+    CHECK(st.mass[0] * a_on[0] + st.mass[1] * a_on[3] == Approx(0.0).margin(1e-14 * st.mass[0] * std::fabs(a_on[0])));
+    CHECK(pav_on == Approx(0.45 * pav_none).epsilon(1e-14));
+  }
+  SECTION("disordered block with ghosts: cluster and gather loops agree with f varying by particle")
+  {
+    for (int form : {SPH_MOMENTUM_SYMMETRIC, SPH_MOMENTUM_CORRECTED}) {
+      SphTestStore ref;
+      SphTestDisordered(ref, 9, 8, 7, DX, 0.25, 5 + form);
+      SphTestStore fast = ref;
+      const int n_owned = ref.n - ref.n / 5;
+      std::vector<double> f_ref(ref.n), f_fast;
+      for (int i = 0; i < ref.n; ++i) f_ref[i] = 0.5 + 0.5 * std::sin(1.7 * i); // in [0, 1], different in every lane
+      f_fast = f_ref;
+      SphSettings s = SphTestSettings(SPH_KERNEL_WENDLAND_C2, DX, form);
+      s.av_switch = SPH_AV_SWITCH_BALSARA;
+      NeighborList nl;
+      REQUIRE(NeighborListBuild(&nl, n_owned, ref.n, ref.x.data(), 2.0 * s.h, 0.3 * DX) == 0);
+      SphParticles pr = ref.View(n_owned), pf = fast.View(n_owned);
+      pr.avf = f_ref.data(), pf.avf = f_fast.data();
+      REQUIRE(SphComputeRates(s, NeighborListGetView(nl), pr, nullptr) == RC_STATUS_OK);
+      REQUIRE(SphComputeRatesCluster(s, NeighborListGetClusterView(nl), pf, nullptr) == RC_STATUS_OK);
+      std::copy(ref.ainv.begin(), ref.ainv.end(), fast.ainv.begin()); // the ghosts' A^-1 (halo)
+      double av_r, av_f, as_r, as_f;
+      SphClusterWork w;
+      REQUIRE(SphComputeAcceleration(s, NeighborListGetView(nl), 2e-7, pr, &av_r, &as_r) == RC_STATUS_OK);
+      REQUIRE(SphComputeAccelerationCluster(s, NeighborListGetClusterView(nl), 2e-7, pf, &w, &av_f, &as_f) == RC_STATUS_OK);
+      double d = 0.0, m = 0.0;
+      for (int k = 0; k < 3 * n_owned; ++k) d = std::max(d, std::fabs(fast.acc[k] - ref.acc[k])), m = std::max(m, std::fabs(ref.acc[k]));
+      INFO("form " << form << ": acc " << d / m);
+      CHECK(d <= 1e-12 * m);
+      CHECK(av_f == Approx(av_r).epsilon(1e-12));
+      // and the switch is not a no-op here: the viscous power differs from the unswitched one
+      s.av_switch = SPH_AV_SWITCH_NONE;
+      double av_n;
+      REQUIRE(SphComputeAcceleration(s, NeighborListGetView(nl), 2e-7, pr, &av_n, &as_r) == RC_STATUS_OK);
+      CHECK(av_r < 0.9 * av_n);
+    }
+  }
+}
