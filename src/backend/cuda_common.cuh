@@ -187,7 +187,7 @@ struct CudaDev {
   // particles: [0, np) owned, [np, n_total) ghosts (several ranks); arrays hold cap
   int np = 0, n_total = 0, cap = 0;
   // one array per OWN / OWN_OPT row of the particle-field table (sph/particle_fields.hpp):
-  // x, v, x0, mass, rho, stress, hist, damage, failed, cs, and work, the stress work of the
+  // x, v, x0, mass, rho, stress, hist, damage, failed, cs, avf, and work, the stress work of the
   // regional energy recorder's interval (null while it is off)
 #define RC_PF_DEVMEM_OWN(m) double *m = nullptr;
 #define RC_PF_DEVMEM_OWN_OPT(m) double *m = nullptr;
@@ -232,6 +232,7 @@ struct CudaDev {
   std::vector<DevBody> hbodies; // host copy of the device array
   DevBody *bodies = nullptr;
   double *bx = nullptr, *bv = nullptr, *bf = nullptr, *bmass = nullptr, *bX0 = nullptr;
+  double *bmass_phys = nullptr; // [nn_total] physical node masses (the weight): bmass is the inertial one, larger under mass scaling
   int *bfixed = nullptr, *bconn = nullptr;
   double *bstress = nullptr, *beps = nullptr, *bhg = nullptr, *bvol0 = nullptr, *bfe = nullptr;
   double *bwork = nullptr; // [ne_total] cell stress work (regional energy recorder), where a body has it
