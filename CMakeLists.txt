@@ -169,3 +169,16 @@ if(Python3_EXECUTABLE)
                                                ENVIRONMENT "MPLBACKEND=Agg;RC_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endforeach()
 endif()
+
+# Run times measured on the 2-core machine (s, session 8): in a fresh build
+# ctest has no cost data and would start the tests in name order, leaving the
+# longest ones to run alone at the end; with these it starts them first.
+foreach(cost case_self_weight:206 case_validation_band_I2N:191 case_mpi_drift_cscm:183 case_signals:169 py_test_moment_curvature:158
+        case_mpi_parity:97 test_section_recorder:93 case_recorders:92 case_restart_bitwise:79 case_build_only_all:65)
+  string(REPLACE ":" ";" cost ${cost})
+  list(GET cost 0 name)
+  list(GET cost 1 seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endforeach()

@@ -23,7 +23,8 @@
 # and restate it here and in docs/VERIFICATION.md rather than widen it.
 # The final frame must show damage (31 % of the particles above 0.5; at least
 # 10 % asserted), or the case tests nothing that the elastic parity test does
-# not. About 150 s of CPU: ctest gives it both cores (CMakeLists.txt).
+# not. About 320 s of CPU, the two runs side by side on both cores (ctest
+# gives the case both: CMakeLists.txt).
 set -euo pipefail
 bin=$1; py=${2:-/usr/bin/python3}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -36,8 +37,11 @@ run() { # name ranks
   mpiexec -n "$2" "$bin/rcimpact" "${case[@]}" -output_dir "$tmp/$1" > "$tmp/$1.log" 2>&1 || { cat "$tmp/$1.log"; exit 1; }
   echo "mpi_drift_cscm: $2 rank(s): $((SECONDS - t0)) s"
 }
-run n1 1
+# Both runs at once: ctest gives the case both cores, which the 1-rank run
+# alone would leave half idle.
+run n1 1 & pid=$!
 run n2 2
+wait $pid
 "$py" - "$tmp/n1" "$tmp/n2" "$here" <<'PY'
 import sys
 sys.path.insert(0, sys.argv[3])

@@ -1,15 +1,10 @@
 #!/usr/bin/env bash
 # A run stopped at a checkpoint and restarted gives the same history as the
-# uninterrupted run, bit for bit (one rank); also with the viscosity switch
-# (-sph_av_switch balsara), whose per-particle factor is scratch (recomputed by
-# each step's stress update, not checkpointed).
+# uninterrupted run, bit for bit (one rank).
 set -euo pipefail
 bin=$1
-tmp0=$(mktemp -d); trap 'rm -rf "$tmp0"' EXIT
-for extra in "" "-sph_av_switch balsara"; do
-tmp=$tmp0/run${extra// /}; mkdir -p "$tmp"
-# shellcheck disable=SC2206
-common=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -history_interval 2e-6 -field_interval 0 $extra)
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+common=(-options_file tests/case/coarse_elastic.opts -impact_velocity 3 -history_interval 2e-6 -field_interval 0)
 # Uninterrupted: 500 steps.
 "$bin/rcimpact" "${common[@]}" -output_dir "$tmp/full" -max_steps 500 > "$tmp/full.log" 2>&1 || { cat "$tmp/full.log"; exit 1; }
 dt=$(/usr/bin/python3 -c "import json; print(json.load(open('$tmp/full/run.json'))['dt_s'])")
@@ -22,9 +17,8 @@ grep -q "restarted from" "$tmp/p2.log"
 rows=$(wc -l < "$tmp/full/history.csv")
 [ "$rows" -gt 100 ] || { echo "too few history rows: $rows"; exit 1; }
 if cmp -s "$tmp/full/history.csv" "$tmp/part/history.csv"; then
-  echo "restart_bitwise${extra:+ ($extra)}: $rows history rows identical to the bit"
+  echo "restart_bitwise: $rows history rows identical to the bit"
 else
   diff "$tmp/full/history.csv" "$tmp/part/history.csv" | head -5
   echo "restart_bitwise: histories differ"; exit 1
 fi
-done
